@@ -1,0 +1,5 @@
+file(GLOB GOUGE_APP_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
+add_executable(gouge ${GOUGE_APP_SOURCES})
+target_link_libraries(gouge PRIVATE gouge_lib)
+set_target_properties(gouge PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
+install(TARGETS gouge)

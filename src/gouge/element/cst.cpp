@@ -1,0 +1,171 @@
+#include "gouge/element/cst.hpp"
+
+#include <cmath>
+
+#include "gouge/core/error.hpp"
+#include "gouge/element/colouring.hpp"
+#include "gouge/material/constitutive.hpp"
+
+namespace gouge {
+
+CstSet build_cst_set(const Mesh& mesh, std::span<const Index> body_law) {
+  const std::size_t n = mesh.tri3.size();
+  std::vector<Index> flat(3 * n), law(n);
+  for (const Body& b : mesh.bodies) {
+    for (Index e = b.tri3_begin; e < b.tri3_end; ++e) law[e] = body_law[mesh.node_body[mesh.tri3[e][0]]];
+  }
+  for (std::size_t e = 0; e < n; ++e) {
+    for (int k = 0; k < 3; ++k) flat[3 * e + k] = mesh.tri3[e][k];
+  }
+  const auto colour = colour_elements(flat, 3, mesh.node_count());
+  BatchOrder order = order_by_colour_and_law(colour, law);
+
+  CstSet s;
+  s.batches = std::move(order.batches);
+  s.element = std::move(order.order);
+  for (auto* v : {&s.n0, &s.n1, &s.n2}) v->resize(n);
+  for (auto* v : {&s.gi_xx, &s.gi_xy, &s.gi_yx, &s.gi_yy, &s.area0}) v->resize(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    const Tri3& t = mesh.tri3[s.element[i]];
+    s.n0[i] = t[0];
+    s.n1[i] = t[1];
+    s.n2[i] = t[2];
+    const Vec2 p0 = mesh.reference(t[0]), p1 = mesh.reference(t[1]), p2 = mesh.reference(t[2]);
+    const Mat2 g0 = Mat2::from_columns(p1 - p0, p2 - p0);
+    const Mat2 gi = inverse(g0);
+    s.gi_xx[i] = gi.xx;
+    s.gi_xy[i] = gi.xy;
+    s.gi_yx[i] = gi.yx;
+    s.gi_yy[i] = gi.yy;
+    s.area0[i] = 0.5 * det(g0);
+  }
+  return s;
+}
+
+namespace {
+
+template <StressLaw Law, bool Viscous>
+double cst_batch(const CstSet& s, const ElementBatch& batch, const LawConstants& c, double thickness,
+                 const NodeView& v) {
+  const double half_t = 0.5 * thickness;
+  const double mu = c.mu, lambda = c.lambda, eta = c.eta;
+  const Index* n0 = s.n0.data();
+  const Index* n1 = s.n1.data();
+  const Index* n2 = s.n2.data();
+  double power = 0.0;
+#pragma omp for schedule(static)
+  for (unsigned i = batch.begin; i < batch.end; ++i) {
+    const Index a = n0[i], b = n1[i], d = n2[i];
+    const double x0 = v.x[a], y0 = v.y[a];
+    const double e1x = v.x[b] - x0, e1y = v.y[b] - y0;
+    const double e2x = v.x[d] - x0, e2y = v.y[d] - y0;
+    // F = G G0^-1
+    const double fxx = e1x * s.gi_xx[i] + e2x * s.gi_yx[i];
+    const double fxy = e1x * s.gi_xy[i] + e2x * s.gi_yy[i];
+    const double fyx = e1y * s.gi_xx[i] + e2y * s.gi_yx[i];
+    const double fyy = e1y * s.gi_xy[i] + e2y * s.gi_yy[i];
+    const double j = fxx * fyy - fxy * fyx;
+    const double bxx = fxx * fxx + fxy * fxy;
+    const double bxy = fxx * fyx + fxy * fyy;
+    const double byy = fyx * fyx + fyy * fyy;
+    const double m = mu / j;
+    const double g = volumetric_stress<Law>(lambda, j);
+    double sxx = m * (bxx - 1.0) + g;
+    double sxy = m * bxy;
+    double syy = m * (byy - 1.0) + g;
+    if constexpr (Viscous) {
+      // L = W G^-1, D = sym(L)
+      const double w1x = v.vx[b] - v.vx[a], w1y = v.vy[b] - v.vy[a];
+      const double w2x = v.vx[d] - v.vx[a], w2y = v.vy[d] - v.vy[a];
+      const double detg = e1x * e2y - e2x * e1y;
+      const double inv = 1.0 / detg;
+      // G^-1 = [[e2y, -e2x], [-e1y, e1x]] / det
+      const double lxx = (w1x * e2y - w2x * e1y) * inv;
+      const double lxy = (-w1x * e2x + w2x * e1x) * inv;
+      const double lyx = (w1y * e2y - w2y * e1y) * inv;
+      const double lyy = (-w1y * e2x + w2y * e1x) * inv;
+      const double dxy = 0.5 * (lxy + lyx);
+      sxx += eta * lxx;
+      syy += eta * lyy;
+      sxy += eta * dxy;
+      power += 0.5 * detg * thickness * eta * (lxx * lxx + lyy * lyy + 2.0 * dxy * dxy);
+    }
+    // f_i += (t/2) sigma n_jk, n_jk = (y_k - y_j, x_j - x_k)
+    // n12 = (e2y - e1y, e1x - e2x), n20 = (-e2y, e2x), n01 = (e1y, -e1x)
+    const double n12x = e2y - e1y, n12y = e1x - e2x;
+    v.fx[a] += half_t * (sxx * n12x + sxy * n12y);
+    v.fy[a] += half_t * (sxy * n12x + syy * n12y);
+    v.fx[b] += half_t * (-sxx * e2y + sxy * e2x);
+    v.fy[b] += half_t * (-sxy * e2y + syy * e2x);
+    v.fx[d] += half_t * (sxx * e1y - sxy * e1x);
+    v.fy[d] += half_t * (sxy * e1y - syy * e1x);
+  }
+  return power;
+}
+
+template <bool Viscous>
+double cst_batch_law(const CstSet& s, const ElementBatch& batch, const LawConstants& c, double thickness,
+                     const NodeView& v) {
+  switch (c.law) {
+    case StressLaw::munjiza:
+      return cst_batch<StressLaw::munjiza, Viscous>(s, batch, c, thickness, v);
+    case StressLaw::y_compat:
+      return cst_batch<StressLaw::y_compat, Viscous>(s, batch, c, thickness, v);
+    case StressLaw::neo_hookean:
+      return cst_batch<StressLaw::neo_hookean, Viscous>(s, batch, c, thickness, v);
+  }
+  return 0.0;
+}
+
+}  // namespace
+
+double add_cst_forces(const CstSet& s, std::span<const LawConstants> laws, double thickness,
+                      const NodeView& view) {
+  if (s.size() == 0) return 0.0;
+  double power = 0.0;
+#pragma omp parallel reduction(+ : power)
+  {
+    for (const ElementBatch& batch : s.batches) {
+      const LawConstants& c = laws[batch.law];
+      power += c.eta > 0.0 ? cst_batch_law<true>(s, batch, c, thickness, view)
+                           : cst_batch_law<false>(s, batch, c, thickness, view);
+    }
+  }
+  return power;
+}
+
+double cst_strain_energy(const CstSet& s, std::span<const LawConstants> laws, double thickness,
+                         const double* x, const double* y) {
+  double energy = 0.0;
+  for (const ElementBatch& batch : s.batches) {
+    const LawConstants& c = laws[batch.law];
+#pragma omp parallel for schedule(static) reduction(+ : energy)
+    for (unsigned i = batch.begin; i < batch.end; ++i) {
+      const Mat2 gi{s.gi_xx[i], s.gi_xy[i], s.gi_yx[i], s.gi_yy[i]};
+      const Mat2 f = deformation_gradient({x[s.n0[i]], y[s.n0[i]]}, {x[s.n1[i]], y[s.n1[i]]},
+                                          {x[s.n2[i]], y[s.n2[i]]}, gi);
+      energy += s.area0[i] * thickness * strain_energy_density(c, f);
+    }
+  }
+  return energy;
+}
+
+void cst_stress(const CstSet& s, std::span<const LawConstants> laws, const NodeView& v, std::span<Mat2> out) {
+  for (const ElementBatch& batch : s.batches) {
+    const LawConstants& c = laws[batch.law];
+    for (unsigned i = batch.begin; i < batch.end; ++i) {
+      const Vec2 p0{v.x[s.n0[i]], v.y[s.n0[i]]}, p1{v.x[s.n1[i]], v.y[s.n1[i]]},
+          p2{v.x[s.n2[i]], v.y[s.n2[i]]};
+      const Mat2 gi{s.gi_xx[i], s.gi_xy[i], s.gi_yx[i], s.gi_yy[i]};
+      Mat2 sigma = cauchy_stress(c, deformation_gradient(p0, p1, p2, gi));
+      if (c.eta > 0.0 && v.vx != nullptr) {
+        const Vec2 u0{v.vx[s.n0[i]], v.vy[s.n0[i]]}, u1{v.vx[s.n1[i]], v.vy[s.n1[i]]},
+            u2{v.vx[s.n2[i]], v.vy[s.n2[i]]};
+        sigma = sigma + c.eta * rate_of_deformation(p0, p1, p2, u0, u1, u2);
+      }
+      out[s.element[i]] = sigma;
+    }
+  }
+}
+
+}  // namespace gouge

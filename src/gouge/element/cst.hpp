@@ -1,0 +1,66 @@
+// The 3-node finite-strain triangle of Munjiza (PHYSICS.md 2.1-2.5): deformation gradient from edge
+// vectors, the stress law of material/constitutive.hpp plus viscous stress eta*D, and nodal forces
+// f_i += (t/2) sigma n_jk from the length-scaled outward normal of the opposite edge.
+// Data is structure of arrays in colour order (see colouring.hpp).
+#pragma once
+
+#include <span>
+#include <vector>
+
+#include "gouge/core/vec2.hpp"
+#include "gouge/element/node_view.hpp"
+#include "gouge/material/material.hpp"
+#include "gouge/mesh/mesh.hpp"
+
+namespace gouge {
+
+struct CstSet {
+  std::vector<Index> n0, n1, n2;
+  // Inverse of the reference edge matrix G0 = [X1 - X0 | X2 - X0], row-major.
+  std::vector<double> gi_xx, gi_xy, gi_yx, gi_yy;
+  std::vector<double> area0;   // reference area, m^2
+  std::vector<Index> element;  // index into Mesh::tri3
+  std::vector<ElementBatch> batches;
+  std::size_t size() const { return n0.size(); }
+};
+
+// Builds the kernel data for every 3-node element of the mesh; body_law[b] is the index of the
+// LawConstants of body b.
+CstSet build_cst_set(const Mesh& mesh, std::span<const Index> body_law);
+
+// Adds the internal (elastic + viscous) forces of every element to view.fx/fy (N, thickness t in m).
+// Returns the viscous dissipation rate sum(a t eta D:D) in W.
+double add_cst_forces(const CstSet& set, std::span<const LawConstants> laws, double thickness,
+                      const NodeView& view);
+
+// Elastic strain energy sum(A0 t W(F)) in J.
+double cst_strain_energy(const CstSet& set, std::span<const LawConstants> laws, double thickness,
+                         const double* x, const double* y);
+
+// Cauchy stress (elastic + viscous) of every element, stored at out[element index in Mesh::tri3].
+void cst_stress(const CstSet& set, std::span<const LawConstants> laws, const NodeView& view,
+                std::span<Mat2> out);
+
+// Deformation gradient F = G G0^-1 of one triangle.
+inline Mat2 deformation_gradient(Vec2 x0, Vec2 x1, Vec2 x2, const Mat2& g0_inverse) {
+  return Mat2::from_columns(x1 - x0, x2 - x0) * g0_inverse;
+}
+
+// Rate of deformation D = sym(W G^-1) with W the velocity-difference and G the current edge matrix.
+inline Mat2 rate_of_deformation(Vec2 x0, Vec2 x1, Vec2 x2, Vec2 v0, Vec2 v1, Vec2 v2) {
+  const Mat2 g = Mat2::from_columns(x1 - x0, x2 - x0);
+  const Mat2 w = Mat2::from_columns(v1 - v0, v2 - v0);
+  return sym(w * inverse(g));
+}
+
+// Forces (t/2) sigma n_jk on the three nodes of a triangle with constant stress sigma.
+inline void triangle_nodal_forces(Vec2 x0, Vec2 x1, Vec2 x2, const Mat2& s, double half_t, Vec2 f[3]) {
+  const Vec2 n12{x2.y - x1.y, x1.x - x2.x};
+  const Vec2 n20{x0.y - x2.y, x2.x - x0.x};
+  const Vec2 n01{x1.y - x0.y, x0.x - x1.x};
+  f[0] = half_t * (s * n12);
+  f[1] = half_t * (s * n20);
+  f[2] = half_t * (s * n01);
+}
+
+}  // namespace gouge

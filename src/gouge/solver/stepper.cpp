@@ -1,0 +1,284 @@
+#include "gouge/solver/stepper.hpp"
+
+#include <cmath>
+
+#include "gouge/core/error.hpp"
+
+namespace gouge {
+
+State State::at_rest(const Model& model) {
+  State s;
+  s.x = model.mesh.x0;
+  s.y = model.mesh.y0;
+  s.vx.assign(s.x.size(), 0.0);
+  s.vy.assign(s.x.size(), 0.0);
+  return s;
+}
+
+Stepper::Stepper(const Model& model, State& state, double dt) : model_(model), state_(state), dt_(dt) {
+  if (!model.prepared()) fail("stepper: the model is not prepared");
+  if (!(dt > 0.0) || !std::isfinite(dt)) fail("time step dt = {} s: must be > 0", dt);
+  const Index n = model.mesh.node_count();
+  if (state.x.size() != n || state.y.size() != n || state.vx.size() != n || state.vy.size() != n) {
+    fail("stepper: the state has {} nodes, the model {}", state.x.size(), n);
+  }
+  fx_.assign(n, 0.0);
+  fy_.assign(n, 0.0);
+  if (!model.nodal_forces.empty() || !model.edge_loads.empty()) {
+    fx_ext_.assign(n, 0.0);
+    fy_ext_.assign(n, 0.0);
+  }
+  fixed_.assign(n, 0);
+  vx_set_.assign(n, 0.0);
+  vy_set_.assign(n, 0.0);
+  rx_.assign(n, 0.0);
+  ry_.assign(n, 0.0);
+  for (const VelocityConstraint& c : model.constraints) {
+    for (Index v : c.nodes) {
+      if (c.constrain_x) {
+        fixed_[v] |= 1;
+        vx_set_[v] = c.vx;
+      }
+      if (c.constrain_y) {
+        fixed_[v] |= 2;
+        vy_set_[v] = c.vy;
+      }
+    }
+  }
+  load_factor_nodal_.assign(model.nodal_forces.size(), 1.0);
+  load_factor_edge_.assign(model.edge_loads.size(), 1.0);
+}
+
+void Stepper::set_mass_damping(double alpha) {
+  if (!(alpha >= 0.0) || !std::isfinite(alpha)) fail("mass damping alpha = {} 1/s: must be >= 0", alpha);
+  alpha_ = alpha;
+}
+
+void Stepper::set_velocity(const std::string& name, double vx, double vy) {
+  for (const VelocityConstraint& c : model_.constraints) {
+    if (c.name != name) continue;
+    for (Index v : c.nodes) {
+      if (c.constrain_x) vx_set_[v] = vx;
+      if (c.constrain_y) vy_set_[v] = vy;
+    }
+    return;
+  }
+  fail("stepper: no velocity constraint named '{}'", name);
+}
+
+void Stepper::set_load_factor(const std::string& name, double factor) {
+  for (std::size_t i = 0; i < model_.nodal_forces.size(); ++i) {
+    if (model_.nodal_forces[i].name == name) {
+      load_factor_nodal_[i] = factor;
+      return;
+    }
+  }
+  for (std::size_t i = 0; i < model_.edge_loads.size(); ++i) {
+    if (model_.edge_loads[i].name == name) {
+      load_factor_edge_[i] = factor;
+      return;
+    }
+  }
+  fail("stepper: no load named '{}'", name);
+}
+
+Vec2 Stepper::reaction(const std::string& name) const {
+  for (const VelocityConstraint& c : model_.constraints) {
+    if (c.name != name) continue;
+    Vec2 r;
+    for (Index v : c.nodes) r += Vec2{rx_[v], ry_[v]};
+    return r;
+  }
+  fail("stepper: no velocity constraint named '{}'", name);
+}
+
+NodeView Stepper::view() {
+  return {state_.x.data(), state_.y.data(), state_.vx.data(), state_.vy.data(), fx_.data(), fy_.data()};
+}
+
+void Stepper::apply_loads(double* fx, double* fy) {
+  const double t = model_.thickness;
+  for (std::size_t i = 0; i < model_.nodal_forces.size(); ++i) {
+    const NodalForce& f = model_.nodal_forces[i];
+    const double s = load_factor_nodal_[i];
+    for (Index v : f.nodes) {
+      fx[v] += s * f.force.x;
+      fy[v] += s * f.force.y;
+    }
+  }
+  for (std::size_t i = 0; i < model_.edge_loads.size(); ++i) {
+    const EdgeLoad& l = model_.edge_loads[i];
+    const double s = load_factor_edge_[i];
+    for (Index e : l.edges) {
+      const BoundaryEdge& be = model_.mesh.boundary_edges[e];
+      const double nx = state_.y[be.b] - state_.y[be.a];
+      const double ny = state_.x[be.a] - state_.x[be.b];
+      const double len = std::sqrt(nx * nx + ny * ny);
+      // Uniform value: half of the edge's resultant to each node (PHYSICS.md 2.5).
+      const double gx = 0.5 * s * t * (-l.pressure * nx + l.traction.x * len);
+      const double gy = 0.5 * s * t * (-l.pressure * ny + l.traction.y * len);
+      fx[be.a] += gx;
+      fy[be.a] += gy;
+      fx[be.b] += gx;
+      fy[be.b] += gy;
+    }
+  }
+}
+
+double Stepper::strain_energy() const {
+  return cst_strain_energy(model_.cst, model_.laws, model_.thickness, state_.x.data(), state_.y.data()) +
+         composite_strain_energy(model_.composite, model_.laws, model_.thickness, state_.x.data(),
+                                 state_.y.data());
+}
+
+double Stepper::kinetic_energy_half_step() const {
+  double ke = 0.0;
+  const Index n = model_.mesh.node_count();
+#pragma omp parallel for schedule(static) reduction(+ : ke)
+  for (Index i = 0; i < n; ++i) {
+    ke += 0.5 * model_.mass[i] * (state_.vx[i] * state_.vx[i] + state_.vy[i] * state_.vy[i]);
+  }
+  return ke;
+}
+
+void Stepper::step(bool sample) {
+  const Index n = model_.mesh.node_count();
+  double* fx = fx_.data();
+  double* fy = fy_.data();
+#pragma omp parallel for schedule(static)
+  for (Index i = 0; i < n; ++i) {
+    fx[i] = 0.0;
+    fy[i] = 0.0;
+  }
+  const NodeView v = view();
+  const double visc_power = add_cst_forces(model_.cst, model_.laws, model_.thickness, v) +
+                            add_composite_forces(model_.composite, model_.laws, model_.thickness, v);
+  double contact_dissipation = 0.0, contact_potential = 0.0;
+  for (ForceContributor* c : contributors_) {
+    c->add_forces(state_, v, dt_);
+    contact_dissipation += c->dissipated_last_step();
+    if (sample) contact_potential += c->potential_energy();
+  }
+  const bool loads = !fx_ext_.empty();
+  if (loads) {
+    std::fill(fx_ext_.begin(), fx_ext_.end(), 0.0);
+    std::fill(fy_ext_.begin(), fy_ext_.end(), 0.0);
+    apply_loads(fx_ext_.data(), fy_ext_.data());
+  }
+  const double strain = sample ? strain_energy() : 0.0;
+
+  const double dt = dt_, alpha = alpha_;
+  const double c1 = 1.0 - 0.5 * alpha * dt, c2 = 1.0 / (1.0 + 0.5 * alpha * dt);
+  const double gx = model_.gravity.x, gy = model_.gravity.y;
+  const double* mass = model_.mass.data();
+  const double* inv = model_.inverse_mass.data();
+  const double* fex = loads ? fx_ext_.data() : nullptr;
+  const double* fey = loads ? fy_ext_.data() : nullptr;
+  const std::uint8_t* fixed = fixed_.data();
+  double* x = state_.x.data();
+  double* y = state_.y.data();
+  double* vx = state_.vx.data();
+  double* vy = state_.vy.data();
+  double ext_power = 0.0, reaction_power = 0.0, damping_power = 0.0, kinetic = 0.0;
+#pragma omp parallel for schedule(static) reduction(+ : ext_power, reaction_power, damping_power, kinetic)
+  for (Index i = 0; i < n; ++i) {
+    const double m = mass[i];
+    const double ex = m * gx + (loads ? fex[i] : 0.0);
+    const double ey = m * gy + (loads ? fey[i] : 0.0);
+    const double fxi = fx[i] + ex, fyi = fy[i] + ey;
+    const double vxo = vx[i], vyo = vy[i];
+    double vxn = (c1 * vxo + dt * fxi * inv[i]) * c2;
+    double vyn = (c1 * vyo + dt * fyi * inv[i]) * c2;
+    if (fixed[i]) {
+      if (fixed[i] & 1) {
+        vxn = vx_set_[i];
+        const double r = m * (vxn - vxo) / dt + 0.5 * alpha * m * (vxn + vxo) - fxi;
+        rx_[i] = r;
+        reaction_power += r * 0.5 * (vxo + vxn);
+      }
+      if (fixed[i] & 2) {
+        vyn = vy_set_[i];
+        const double r = m * (vyn - vyo) / dt + 0.5 * alpha * m * (vyn + vyo) - fyi;
+        ry_[i] = r;
+        reaction_power += r * 0.5 * (vyo + vyn);
+      }
+    }
+    const double bx = 0.5 * (vxo + vxn), by = 0.5 * (vyo + vyn);
+    const double v2 = bx * bx + by * by;
+    ext_power += ex * bx + ey * by;
+    damping_power += alpha * m * v2;
+    kinetic += 0.5 * m * v2;
+    vx[i] = vxn;
+    vy[i] = vyn;
+    x[i] += dt * vxn;
+    y[i] += dt * vyn;
+  }
+
+  EnergyLedger inc;
+  inc.external_work = dt * ext_power;
+  inc.constraint_work = dt * reaction_power;
+  inc.damping_dissipation = dt * damping_power;
+  inc.viscous_dissipation = dt * visc_power;
+  inc.contact_dissipation = contact_dissipation;
+  EnergyLedger& led = state_.ledger;
+  if (sample) {
+    // Work up to t_n: everything before this step plus half of this step's increment.
+    EnergySample s;
+    s.step = state_.step;
+    s.time = state_.time;
+    s.kinetic = kinetic;
+    s.strain = strain;
+    s.contact_potential = contact_potential;
+    s.ledger.external_work = led.external_work + 0.5 * inc.external_work;
+    s.ledger.constraint_work = led.constraint_work + 0.5 * inc.constraint_work;
+    s.ledger.damping_dissipation = led.damping_dissipation + 0.5 * inc.damping_dissipation;
+    s.ledger.viscous_dissipation = led.viscous_dissipation + 0.5 * inc.viscous_dissipation;
+    s.ledger.contact_dissipation = led.contact_dissipation + 0.5 * inc.contact_dissipation;
+    const double net = s.ledger.external_work + s.ledger.constraint_work - s.ledger.damping_dissipation -
+                       s.ledger.viscous_dissipation - s.ledger.contact_dissipation;
+    if (!have_initial_) {
+      initial_total_ = s.total() - net;
+      have_initial_ = true;
+    }
+    s.balance_residual = s.total() - initial_total_ - net;
+    sample_ = s;
+  }
+  led.external_work += inc.external_work;
+  led.constraint_work += inc.constraint_work;
+  led.damping_dissipation += inc.damping_dissipation;
+  led.viscous_dissipation += inc.viscous_dissipation;
+  led.contact_dissipation += inc.contact_dissipation;
+  state_.step += 1;
+  state_.time += dt;
+  for (ForceContributor* c : contributors_) c->after_update(state_);
+}
+
+void Stepper::check_health() const {
+  const Mesh& mesh = model_.mesh;
+  for (Index i = 0; i < mesh.node_count(); ++i) {
+    if (!std::isfinite(state_.x[i]) || !std::isfinite(state_.y[i]) || !std::isfinite(state_.vx[i]) ||
+        !std::isfinite(state_.vy[i])) {
+      fail("unstable at step {} (t = {:.6g} s): node {} of body '{}' has a non-finite position or velocity",
+           state_.step, state_.time, i, mesh.bodies[mesh.node_body[i]].name);
+    }
+  }
+  for (Index t = 0; t < mesh.triangles.size(); ++t) {
+    const Tri3& tri = mesh.triangles[t];
+    const double a = signed_area({state_.x[tri[0]], state_.y[tri[0]]}, {state_.x[tri[1]], state_.y[tri[1]]},
+                                 {state_.x[tri[2]], state_.y[tri[2]]});
+    if (!(a > 0.0)) {
+      const Index b = mesh.triangle_body[t];
+      const Body& body = mesh.bodies[b];
+      if (mesh.triangle_composite[t] >= 0) {
+        fail(
+            "unstable at step {} (t = {:.6g} s): composite element {} of body '{}' is inverted (sub-triangle "
+            "area {:.3e} m^2)",
+            state_.step, state_.time, mesh.triangle_composite[t], body.name, a);
+      }
+      fail("unstable at step {} (t = {:.6g} s): 3-node element {} of body '{}' is inverted (area {:.3e} m^2)",
+           state_.step, state_.time, body.tri3_begin + (t - body.triangle_begin), body.name, a);
+    }
+  }
+}
+
+}  // namespace gouge

@@ -1,0 +1,88 @@
+// One explicit time step (DESIGN.md 4, PHYSICS.md 1.1 and 1.3):
+//   zero forces -> element forces -> other forces (contact) -> loads -> leap-frog update with
+//   mass-proportional damping and prescribed velocities -> energy bookkeeping.
+// v^{n+1/2} = [(1 - a dt/2) v^{n-1/2} + dt f^n / m] / (1 + a dt/2),  x^{n+1} = x^n + dt v^{n+1/2}.
+// Works and dissipations are accumulated with vbar = (v^{n-1/2} + v^{n+1/2})/2, so that
+// kinetic (from vbar) + strain energy - work + dissipation stays constant to O(dt^2).
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "gouge/element/node_view.hpp"
+#include "gouge/solver/force_contributor.hpp"
+#include "gouge/solver/model.hpp"
+#include "gouge/solver/state.hpp"
+
+namespace gouge {
+
+// Energies at an integer time t_n (J). balance_residual = (kinetic + strain + contact_potential)
+// - (initial total) - external_work - constraint_work + dissipations; zero for an exact integrator.
+struct EnergySample {
+  std::uint64_t step = 0;
+  double time = 0.0;
+  double kinetic = 0.0;
+  double strain = 0.0;
+  double contact_potential = 0.0;
+  EnergyLedger ledger;
+  double balance_residual = 0.0;
+  double total() const { return kinetic + strain + contact_potential; }
+};
+
+class Stepper {
+ public:
+  // The model must be prepared; dt in s. The state must have the model's node count.
+  Stepper(const Model& model, State& state, double dt);
+
+  void add_contributor(ForceContributor& contributor) { contributors_.push_back(&contributor); }
+  // Mass-proportional damping coefficient alpha (1/s), C = alpha M.
+  void set_mass_damping(double alpha);
+  double mass_damping() const { return alpha_; }
+  // Changes the prescribed velocity of constraint `name` (m/s; components it does not constrain
+  // are ignored).
+  void set_velocity(const std::string& name, double vx, double vy);
+  // Scales a load named `name` (edge load pressure/traction or nodal force) by `factor` relative to
+  // its value in the model (for ramps).
+  void set_load_factor(const std::string& name, double factor);
+
+  // Advances one step. If `sample` is true, the energies at the current time (before the step)
+  // are computed and available from last_sample() afterwards.
+  void step(bool sample = false);
+  const EnergySample& last_sample() const { return sample_; }
+  double dt() const { return dt_; }
+
+  // Checks positions and velocities for non-finite values and every element for inversion
+  // (J <= 0); throws gouge::Error naming the body, element or node and the step.
+  void check_health() const;
+
+  // Forces of the last step (N) and, for constrained components, the reaction forces.
+  const std::vector<double>& force_x() const { return fx_; }
+  const std::vector<double>& force_y() const { return fy_; }
+  // Sum of the reaction forces at the nodes of constraint `name` in the last step (N).
+  Vec2 reaction(const std::string& name) const;
+
+  double strain_energy() const;
+  double kinetic_energy_half_step() const;  // from v^{n-1/2}
+
+ private:
+  void apply_loads(double* fx, double* fy);
+  NodeView view();
+
+  const Model& model_;
+  State& state_;
+  double dt_;
+  double alpha_ = 0.0;
+  std::vector<ForceContributor*> contributors_;
+  std::vector<double> fx_, fy_;          // total force f^n
+  std::vector<double> fx_ext_, fy_ext_;  // loads (only when the model has nodal or edge loads)
+  std::vector<std::uint8_t> fixed_;      // bit 0: x prescribed, bit 1: y prescribed
+  std::vector<double> vx_set_, vy_set_;  // prescribed values
+  std::vector<double> rx_, ry_;          // reactions of the last step at constrained nodes
+  std::vector<double> load_factor_nodal_, load_factor_edge_;
+  double initial_total_ = 0.0;
+  bool have_initial_ = false;
+  EnergySample sample_;
+};
+
+}  // namespace gouge

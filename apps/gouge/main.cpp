@@ -1,13 +1,53 @@
-// The gouge command-line program: subcommands info, run (and later analyze, sweep).
+// The gouge command-line program (DESIGN.md section 1): `gouge info CONFIG` prints the model
+// summary, `gouge run CONFIG -o DIR` runs it. Errors (gouge::Error) become a message on stderr and
+// exit status 1.
 #include <CLI/CLI.hpp>
 
 #include <cstdio>
+#include <exception>
 
+#include "commands.hpp"
+#include "gouge/core/error.hpp"
+#include "gouge/core/log.hpp"
 #include "gouge/core/version.hpp"
 
 int main(int argc, char** argv) {
-  CLI::App app{"gouge: 2D FDEM simulator of sheared granular fault gouge"};
+  CLI::App app{"gouge: 2D combined finite-discrete element simulator of sheared granular fault gouge"};
   app.set_version_flag("--version", std::string("gouge ") + gouge::version_string);
+  app.require_subcommand(1);
+  std::string log_level = "info";
+  app.add_option("--log-level", log_level, "trace, debug, info, warn, error or off")->capture_default_str();
+
+  gouge::RunOptions info_opts;
+  auto* info = app.add_subcommand("info", "Summarise a model: bodies, nodes, elements, stable time step");
+  info->add_option("config", info_opts.config_path, "configuration file (TOML)")
+      ->required()
+      ->check(CLI::ExistingFile);
+  info->add_option("--set", info_opts.overrides, "override a configuration key: --set section.key=value");
+
+  gouge::RunOptions run_opts;
+  auto* run = app.add_subcommand("run", "Run a simulation and write its results to a run directory");
+  run->add_option("config", run_opts.config_path, "configuration file (TOML)")
+      ->required()
+      ->check(CLI::ExistingFile);
+  run->add_option("-o,--output", run_opts.output_dir, "run directory to create (results go there)")
+      ->required();
+  run->add_option("--set", run_opts.overrides, "override a configuration key: --set section.key=value");
+  run->add_flag("--overwrite", run_opts.overwrite, "replace the run directory if it exists");
+  run->add_option("--threads", run_opts.threads, "number of OpenMP threads (default: all cores)")
+      ->check(CLI::Range(1, 1024));
+
   CLI11_PARSE(app, argc, argv);
+  try {
+    gouge::set_log_level(log_level);
+    if (*info) return gouge::command_info(info_opts);
+    if (*run) return gouge::command_run(run_opts);
+  } catch (const gouge::Error& e) {
+    std::fprintf(stderr, "gouge: error: %s\n", e.what());
+    return 1;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "gouge: internal error: %s\n", e.what());
+    return 2;
+  }
   return 0;
 }

@@ -1,0 +1,112 @@
+// End-to-end tests of the gouge program: the default verification case runs and passes its own
+// check against sqrt(E/rho), its files are readable by h5py, and bad input is refused before
+// anything runs with the key, the value and the reason in the message.
+#include <gtest/gtest.h>
+
+#include <array>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+
+namespace {
+
+namespace fs = std::filesystem;
+
+struct Result {
+  int status = -1;
+  std::string output;
+};
+
+Result run(const std::string& args) {
+  const std::string cmd = std::string(GOUGE_BINARY) + " " + args + " 2>&1";
+  Result r;
+  FILE* pipe = popen(cmd.c_str(), "r");
+  if (pipe == nullptr) return r;
+  std::array<char, 4096> buf{};
+  while (fgets(buf.data(), static_cast<int>(buf.size()), pipe) != nullptr) r.output += buf.data();
+  const int st = pclose(pipe);
+  r.status = WIFEXITED(st) ? WEXITSTATUS(st) : -1;
+  return r;
+}
+
+std::string example() {
+  return std::string(GOUGE_SOURCE_DIR) + "/examples/verification/wave_bar.toml";
+}
+
+fs::path scratch(const std::string& name) {
+  const fs::path p = fs::temp_directory_path() / ("gouge_e2e_" + name + "_" + std::to_string(::getpid()));
+  fs::remove_all(p);
+  return p;
+}
+
+TEST(Cli, VersionPrintsTheVersion) {
+  const Result r = run("--version");
+  EXPECT_EQ(r.status, 0);
+  EXPECT_NE(r.output.find("gouge "), std::string::npos) << r.output;
+}
+
+TEST(Cli, WaveBarRunsAndMeasuresTheWaveSpeed) {
+  const fs::path dir = scratch("wave");
+  // A shorter, coarser strip than the example keeps the test quick; the wave speed check inside
+  // the case (2% of sqrt(E/rho)) decides the exit status.
+  const Result r = run("run " + example() + " -o " + dir.string() +
+                       " --set model.nx=250 --set model.ny=5 --set model.width=0.01 --threads 2");
+  std::printf("%s", r.output.c_str());
+  ASSERT_EQ(r.status, 0) << r.output;
+  for (const char* f : {"timeseries.h5", "config.toml", "log.txt", "summary.json"}) {
+    EXPECT_TRUE(fs::exists(dir / f)) << f;
+  }
+  std::ifstream s(dir / "summary.json");
+  std::stringstream text;
+  text << s.rdbuf();
+  EXPECT_NE(text.str().find("\"passed\": true"), std::string::npos) << text.str();
+  // h5py (Debian's python) reads the time series with consistent lengths.
+  const std::string py = std::string(GOUGE_PYTHON) +
+                         " -c \"import h5py,sys; f=h5py.File(sys.argv[1],'r'); n={len(f[k]) for k in f}; "
+                         "assert len(n)==1 and n.pop()>10, n; print('h5py ok')\" " +
+                         (dir / "timeseries.h5").string() + " 2>&1";
+  EXPECT_EQ(std::system(py.c_str()), 0);
+  // The resolved configuration reproduces the run's settings.
+  std::ifstream cfg(dir / "config.toml");
+  std::stringstream ctext;
+  ctext << cfg.rdbuf();
+  EXPECT_NE(ctext.str().find("nx = 250"), std::string::npos) << ctext.str();
+  fs::remove_all(dir);
+}
+
+TEST(Cli, UnknownKeyIsRefusedWithItsName) {
+  const Result r = run("info " + example() + " --set model.lenght=1.0");
+  EXPECT_EQ(r.status, 1);
+  EXPECT_NE(r.output.find("model.lenght"), std::string::npos) << r.output;
+}
+
+TEST(Cli, OutOfRangeValueIsRefusedWithKeyValueAndRange) {
+  const Result r = run("info " + example() + " --set materials.bar.poisson_ratio=0.7");
+  EXPECT_EQ(r.status, 1);
+  EXPECT_NE(r.output.find("materials.bar.poisson_ratio"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("0.7"), std::string::npos) << r.output;
+}
+
+TEST(Cli, TimeStepAboveTheStableLimitIsRefused) {
+  const fs::path dir = scratch("dt");
+  const Result r = run("run " + example() + " -o " + dir.string() + " --set time.dt=1e-5");
+  EXPECT_EQ(r.status, 1);
+  EXPECT_NE(r.output.find("time.dt"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("stable"), std::string::npos) << r.output;
+  EXPECT_FALSE(fs::exists(dir)) << "nothing may be written before the input is validated";
+}
+
+TEST(Cli, ExistingRunDirectoryIsNotOverwrittenWithoutAsking) {
+  const fs::path dir = scratch("exists");
+  fs::create_directories(dir);
+  std::ofstream(dir / "keep.txt") << "data";
+  const Result r = run("run " + example() + " -o " + dir.string());
+  EXPECT_EQ(r.status, 1);
+  EXPECT_NE(r.output.find("--overwrite"), std::string::npos) << r.output;
+  EXPECT_TRUE(fs::exists(dir / "keep.txt"));
+  fs::remove_all(dir);
+}
+
+}  // namespace

@@ -1,6 +1,7 @@
 #include "gouge/solver/model.hpp"
 
 #include <cmath>
+#include <cstdint>
 
 #include "gouge/core/error.hpp"
 
@@ -49,6 +50,26 @@ void Model::prepare() {
       if (v >= n) fail("constraint '{}' names node {} of {}", c.name, v, n);
     }
     if (!c.constrain_x && !c.constrain_y) fail("constraint '{}' constrains neither x nor y", c.name);
+  }
+  std::vector<std::uint8_t> taken(n, 0);
+  for (const VelocityConstraint& c : constraints) {
+    for (Index v : c.nodes)
+      taken[v] |= static_cast<std::uint8_t>((c.constrain_x ? 1 : 0) | (c.constrain_y ? 2 : 0));
+  }
+  for (const RigidGroup& g : rigid_groups) {
+    if (g.nodes.empty()) fail("rigid group '{}' has no nodes", g.name);
+    if (!g.move_x && !g.move_y) fail("rigid group '{}' moves in neither x nor y", g.name);
+    const std::uint8_t bits = static_cast<std::uint8_t>((g.move_x ? 1 : 0) | (g.move_y ? 2 : 0));
+    for (Index v : g.nodes) {
+      if (v >= n) fail("rigid group '{}' names node {} of {}", g.name, v, n);
+      if (taken[v] & bits) {
+        fail(
+            "rigid group '{}': node {} is also constrained in the same direction by another constraint or "
+            "group",
+            g.name, v);
+      }
+      taken[v] |= bits;
+    }
   }
   for (const NodalForce& f : nodal_forces) {
     for (Index v : f.nodes) {

@@ -25,6 +25,19 @@ struct VelocityConstraint {
   double vy = 0.0;  // m/s
 };
 
+// Nodes that move together as one rigid body in x and/or y under the sum of the forces on them
+// plus an applied force: the fault model's loading bar with the plate face it carries (PHYSICS.md
+// 1.1, proposal: the bar keeps its shape and the load stays exactly the applied one). The nodes'
+// other components may be prescribed by a VelocityConstraint. All nodes must start with the same
+// velocity in the moving components.
+struct RigidGroup {
+  std::string name;
+  std::vector<Index> nodes;
+  bool move_x = false;
+  bool move_y = true;
+  Vec2 applied_force;  // N, whole thickness; may be changed during a run (Stepper::set_group_force)
+};
+
 // A force on every node of a set (N per node).
 struct NodalForce {
   std::string name;
@@ -49,6 +62,7 @@ struct Model {
   Vec2 gravity;             // body force per unit mass, m/s^2
 
   std::vector<VelocityConstraint> constraints;
+  std::vector<RigidGroup> rigid_groups;
   std::vector<NodalForce> nodal_forces;
   std::vector<EdgeLoad> edge_loads;
 

@@ -45,6 +45,22 @@ Stepper::Stepper(const Model& model, State& state, double dt) : model_(model), s
       }
     }
   }
+  for (const RigidGroup& g : model.rigid_groups) {
+    GroupState gs;
+    gs.force = g.applied_force;
+    for (Index v : g.nodes) {
+      gs.mass += model.mass[v];
+      fixed_[v] |= static_cast<std::uint8_t>((g.move_x ? 1 : 0) | (g.move_y ? 2 : 0));
+    }
+    const Index first = g.nodes.front();
+    gs.velocity = {state.vx[first], state.vy[first]};
+    for (Index v : g.nodes) {
+      if ((g.move_x && state.vx[v] != gs.velocity.x) || (g.move_y && state.vy[v] != gs.velocity.y)) {
+        fail("rigid group '{}': node {} does not move with node {}", g.name, v, first);
+      }
+    }
+    groups_.push_back(gs);
+  }
   load_factor_nodal_.assign(model.nodal_forces.size(), 1.0);
   load_factor_edge_.assign(model.edge_loads.size(), 1.0);
 }
@@ -64,6 +80,54 @@ void Stepper::set_velocity(const std::string& name, double vx, double vy) {
     return;
   }
   fail("stepper: no velocity constraint named '{}'", name);
+}
+
+Stepper::GroupState& Stepper::group(const std::string& name) {
+  for (std::size_t i = 0; i < model_.rigid_groups.size(); ++i) {
+    if (model_.rigid_groups[i].name == name) return groups_[i];
+  }
+  fail("stepper: no rigid group named '{}'", name);
+}
+
+void Stepper::set_group_force(const std::string& name, Vec2 force) {
+  group(name).force = force;
+}
+
+void Stepper::set_group_axis(const std::string& name, int axis, std::optional<double> velocity) {
+  if (axis != 0 && axis != 1) fail("stepper: axis {} is not 0 (x) or 1 (y)", axis);
+  group(name).locked[axis] = velocity;
+}
+
+Vec2 Stepper::group_velocity(const std::string& name) const {
+  for (std::size_t i = 0; i < model_.rigid_groups.size(); ++i) {
+    if (model_.rigid_groups[i].name == name) return groups_[i].velocity;
+  }
+  fail("stepper: no rigid group named '{}'", name);
+}
+
+// Each rigid group: a = (sum of its nodes' forces + applied force) / group mass, the damped
+// leap-frog update of the common velocity, which the node update then imposes like a prescribed
+// velocity (so the reactions, and the applied force's work, are booked as constraint work).
+void Stepper::advance_rigid_groups(const double* fex, const double* fey) {
+  const double c1 = 1.0 - 0.5 * alpha_ * dt_, c2 = 1.0 / (1.0 + 0.5 * alpha_ * dt_);
+  for (std::size_t i = 0; i < model_.rigid_groups.size(); ++i) {
+    const RigidGroup& g = model_.rigid_groups[i];
+    GroupState& gs = groups_[i];
+    Vec2 f = gs.force;
+    for (Index v : g.nodes) {
+      const double m = model_.mass[v];
+      f.x += fx_[v] + m * model_.gravity.x + (fex ? fex[v] : 0.0);
+      f.y += fy_[v] + m * model_.gravity.y + (fey ? fey[v] : 0.0);
+    }
+    if (g.move_x)
+      gs.velocity.x = gs.locked[0] ? *gs.locked[0] : (c1 * gs.velocity.x + dt_ * f.x / gs.mass) * c2;
+    if (g.move_y)
+      gs.velocity.y = gs.locked[1] ? *gs.locked[1] : (c1 * gs.velocity.y + dt_ * f.y / gs.mass) * c2;
+    for (Index v : g.nodes) {
+      if (g.move_x) vx_set_[v] = gs.velocity.x;
+      if (g.move_y) vy_set_[v] = gs.velocity.y;
+    }
+  }
 }
 
 void Stepper::set_load_factor(const std::string& name, double factor) {
@@ -166,6 +230,8 @@ void Stepper::step(bool sample) {
     apply_loads(fx_ext_.data(), fy_ext_.data());
   }
   const double strain = sample ? strain_energy() : 0.0;
+  if (!groups_.empty())
+    advance_rigid_groups(loads ? fx_ext_.data() : nullptr, loads ? fy_ext_.data() : nullptr);
 
   const double dt = dt_, alpha = alpha_;
   const double c1 = 1.0 - 0.5 * alpha * dt, c2 = 1.0 / (1.0 + 0.5 * alpha * dt);

@@ -7,6 +7,7 @@
 #pragma once
 
 #include <cstdint>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -42,6 +43,13 @@ class Stepper {
   // Changes the prescribed velocity of constraint `name` (m/s; components it does not constrain
   // are ignored).
   void set_velocity(const std::string& name, double vx, double vy);
+  // Prescribes the velocity (m/s) of rigid group `name` along axis 0 (x) or 1 (y), or, with
+  // std::nullopt, lets it move along that axis under its forces (the default).
+  void set_group_axis(const std::string& name, int axis, std::optional<double> velocity);
+  // Sets the applied force (N) of rigid group `name`.
+  void set_group_force(const std::string& name, Vec2 force);
+  // Velocity of rigid group `name` after the last step (m/s).
+  Vec2 group_velocity(const std::string& name) const;
   // Scales a load named `name` (edge load pressure/traction or nodal force) by `factor` relative to
   // its value in the model (for ramps).
   void set_load_factor(const std::string& name, double factor);
@@ -80,6 +88,15 @@ class Stepper {
   std::vector<double> vx_set_, vy_set_;  // prescribed values
   std::vector<double> rx_, ry_;          // reactions of the last step at constrained nodes
   std::vector<double> load_factor_nodal_, load_factor_edge_;
+  struct GroupState {
+    double mass = 0.0;
+    Vec2 force;                       // applied
+    Vec2 velocity;                    // v^{n+1/2} after the last step
+    std::optional<double> locked[2];  // prescribed velocity per axis
+  };
+  GroupState& group(const std::string& name);
+  std::vector<GroupState> groups_;
+  void advance_rigid_groups(const double* fex, const double* fey);
   double initial_total_ = 0.0;
   bool have_initial_ = false;
   EnergySample sample_;

@@ -3,7 +3,11 @@
 #include <fmt/format.h>
 #include <algorithm>
 #include <cmath>
+#include <vector>
 
+#include "gouge/contact/contact_law.hpp"
+#include "gouge/contact/contact_params.hpp"
+#include "gouge/core/error.hpp"
 #include "gouge/solver/model.hpp"
 
 namespace gouge {
@@ -34,6 +38,38 @@ StableStep element_stable_time_step(const Model& model) {
                       composite ? static_cast<Index>(mesh.triangle_composite[t])
                                 : mesh.bodies[body].tri3_begin + (t - mesh.bodies[body].triangle_begin),
                       mesh.bodies[body].name, h, speed, xi);
+    }
+  }
+  return best;
+}
+
+StableStep contact_stable_time_step(const Model& model, const ContactParams& params) {
+  params.validate();
+  if (!model.prepared()) fail("contact time step: the model is not prepared");
+  const Mesh& mesh = model.mesh;
+  const int n_t = params.points_per_edge;
+  std::vector<double> stiffness(mesh.node_count(), 0.0);
+  for (const BoundaryEdge& e : mesh.boundary_edges) {
+    const Tri3& tri = mesh.triangles[e.triangle];
+    const double twice_area =
+        2.0 * signed_area(mesh.reference(tri[0]), mesh.reference(tri[1]), mesh.reference(tri[2]));
+    const double length = norm(mesh.reference(e.b) - mesh.reference(e.a));
+    const double height = twice_area / length;
+    const double k_point = (length / n_t) * params.penalty * model.thickness / height;
+    for (int k = 0; k < n_t; ++k) {
+      const double s = target_point_parameter(k, n_t);
+      stiffness[e.a] += 2.0 * (1.0 - s) * k_point;
+      stiffness[e.b] += 2.0 * s * k_point;
+    }
+  }
+  StableStep best{INFINITY, "no boundary edges"};
+  for (Index v = 0; v < mesh.node_count(); ++v) {
+    if (stiffness[v] <= 0.0) continue;
+    const double dt = 2.0 * std::sqrt(model.mass[v] / stiffness[v]);
+    if (dt < best.dt) {
+      best.dt = dt;
+      best.limited_by = fmt::format("contact springs at node {} of body '{}' (m = {:.3e} kg, k = {:.3e} N/m)",
+                                    v, mesh.bodies[mesh.node_body[v]].name, model.mass[v], stiffness[v]);
     }
   }
   return best;

@@ -6,6 +6,7 @@
 #include <cstdio>
 #include <exception>
 
+#include "analyze.hpp"
 #include "commands.hpp"
 #include "gouge/core/error.hpp"
 #include "gouge/core/log.hpp"
@@ -37,11 +38,29 @@ int main(int argc, char** argv) {
   run->add_option("--threads", run_opts.threads, "number of OpenMP threads (default: all cores)")
       ->check(CLI::Range(1, 1024));
 
+  gouge::AnalyzeOptions analyze_opts;
+  double analyze_from = 0.0;
+  auto* analyze = app.add_subcommand("analyze", "Analyse runs: seismic moment, slip events, statistics");
+  analyze->add_option("run_dirs", analyze_opts.run_dirs, "run directories, or a directory of runs (a sweep)")
+      ->required();
+  auto* analyze_from_opt = analyze->add_option(
+      "--from", analyze_from, "start of the analysed window, in seconds of shear (default 3)");
+  analyze
+      ->add_option("--set", analyze_opts.overrides,
+                   "override an analysis parameter: --set analysis.key=value")
+      ->allow_extra_args(false);
+  analyze->add_option("-o,--output", analyze_opts.output_dir,
+                      "where the sweep table goes (default: common parent)");
+
   CLI11_PARSE(app, argc, argv);
   try {
     gouge::set_log_level(log_level);
     if (*info) return gouge::command_info(info_opts);
     if (*run) return gouge::command_run(run_opts);
+    if (*analyze) {
+      if (*analyze_from_opt) analyze_opts.from = analyze_from;
+      return gouge::command_analyze(analyze_opts);
+    }
   } catch (const gouge::Error& e) {
     std::fprintf(stderr, "gouge: error: %s\n", e.what());
     return 1;

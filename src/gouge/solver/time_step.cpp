@@ -2,6 +2,7 @@
 
 #include <fmt/format.h>
 #include <algorithm>
+#include <cstdint>
 #include <cmath>
 #include <vector>
 
@@ -62,9 +63,18 @@ StableStep contact_stable_time_step(const Model& model, const ContactParams& par
       stiffness[e.b] += 2.0 * s * k_point;
     }
   }
+  // Nodes whose motion is prescribed in both directions (velocity constraints, rigid groups such
+  // as the loading bars with the plate faces they carry) do not integrate their own springs.
+  std::vector<std::uint8_t> driven(mesh.node_count(), 0);
+  for (const VelocityConstraint& c : model.constraints) {
+    for (Index v : c.nodes) driven[v] |= static_cast<std::uint8_t>((c.constrain_x ? 1 : 0) | (c.constrain_y ? 2 : 0));
+  }
+  for (const RigidGroup& g : model.rigid_groups) {
+    for (Index v : g.nodes) driven[v] |= static_cast<std::uint8_t>((g.move_x ? 1 : 0) | (g.move_y ? 2 : 0));
+  }
   StableStep best{INFINITY, "no boundary edges"};
   for (Index v = 0; v < mesh.node_count(); ++v) {
-    if (stiffness[v] <= 0.0) continue;
+    if (stiffness[v] <= 0.0 || driven[v] == 3) continue;
     const double dt = 2.0 * std::sqrt(model.mass[v] / stiffness[v]);
     if (dt < best.dt) {
       best.dt = dt;

@@ -1,0 +1,442 @@
+#include "gouge/contact/contact_model.hpp"
+
+#include <omp.h>
+
+#include <algorithm>
+#include <cmath>
+#include <map>
+
+#include "gouge/contact/contact_law.hpp"
+#include "gouge/core/error.hpp"
+
+namespace gouge {
+
+namespace {
+
+constexpr int max_points_per_triangle = 3 * 16;
+// Loops shorter than this run on one thread (a parallel region costs more than they do).
+constexpr Index parallel_threshold = 2048;
+
+}  // namespace
+
+ContactModel::ContactModel(const Mesh& mesh, double thickness, const ContactParams& params)
+    : thickness_(thickness), params_(params) {
+  params_.validate();
+  if (!(thickness > 0.0) || !std::isfinite(thickness))
+    fail("contact: thickness = {} m: must be > 0", thickness);
+  ct_ = build_contact_triangles(mesh);
+  skin_ = params_.skin;
+  if (skin_ == 0.0) {
+    double length = 0.0;
+    for (const BoundaryEdge& e : mesh.boundary_edges)
+      length += norm(mesh.reference(e.b) - mesh.reference(e.a));
+    skin_ =
+        mesh.boundary_edges.empty() ? 0.0 : 0.1 * length / static_cast<double>(mesh.boundary_edges.size());
+  }
+  body_kind_.resize(mesh.bodies.size());
+  for (std::size_t b = 0; b < mesh.bodies.size(); ++b)
+    body_kind_[b] = static_cast<std::uint8_t>(mesh.bodies[b].kind);
+  const std::size_t points = static_cast<std::size_t>(ct_.boundary_edge_count()) * params_.points_per_edge;
+  for (int i = 0; i < 2; ++i) {
+    history_count_[i].assign(points, 0);
+    history_[i].resize(points * history_slots);
+  }
+  frames_.resize(ct_.size());
+}
+
+void ContactModel::set_friction(BodyKind a, BodyKind b, double mu) {
+  ContactParams p = params_;
+  p.set_friction(a, b, mu);
+  p.validate();
+  params_ = p;
+}
+
+std::size_t ContactModel::active_point_count() const {
+  std::size_t n = 0;
+  for (const auto& r : records_) n += r.size();
+  return n;
+}
+
+bool ContactModel::needs_rebuild(const double* x, const double* y) const {
+  if (!built_) return true;
+  const Index n = static_cast<Index>(ct_.contact_nodes.size());
+  const Index* nodes = ct_.contact_nodes.data();
+  const double* xb = x_build_.data();
+  const double* yb = y_build_.data();
+  double worst = 0.0;
+#pragma omp parallel for schedule(static) reduction(max : worst) if (n > parallel_threshold)
+  for (Index k = 0; k < n; ++k) {
+    const double dx = x[nodes[k]] - xb[k], dy = y[nodes[k]] - yb[k];
+    worst = std::max(worst, dx * dx + dy * dy);
+  }
+  const double half = 0.5 * skin_;
+  return !(worst <= half * half);  // also rebuilds (and then fails) on non-finite positions
+}
+
+void ContactModel::rebuild(const double* x, const double* y) {
+  broad_.find_pairs(ct_, x, y, skin_, pairs_);
+  const Index n = ct_.size();
+  adjacency_begin_.assign(n + 1, 0);
+  for (const CandidatePair& p : pairs_) {
+    ++adjacency_begin_[p.first + 1];
+    ++adjacency_begin_[p.second + 1];
+  }
+  for (Index i = 0; i < n; ++i) adjacency_begin_[i + 1] += adjacency_begin_[i];
+  adjacency_.resize(adjacency_begin_[n]);
+  std::vector<Index> fill(adjacency_begin_.begin(), adjacency_begin_.end() - 1);
+  for (const CandidatePair& p : pairs_) {
+    adjacency_[fill[p.first]++] = {p.second, ct_.body[p.second]};
+    adjacency_[fill[p.second]++] = {p.first, ct_.body[p.first]};
+  }
+#pragma omp parallel for schedule(dynamic, 256) if (n > parallel_threshold)
+  for (Index i = 0; i < n; ++i) {
+    std::sort(adjacency_.begin() + adjacency_begin_[i], adjacency_.begin() + adjacency_begin_[i + 1],
+              [](const Candidate& u, const Candidate& v) {
+                return u.body != v.body ? u.body < v.body : u.triangle < v.triangle;
+              });
+  }
+  const std::size_t m = ct_.contact_nodes.size();
+  x_build_.resize(m);
+  y_build_.resize(m);
+  for (std::size_t k = 0; k < m; ++k) {
+    x_build_[k] = x[ct_.contact_nodes[k]];
+    y_build_[k] = y[ct_.contact_nodes[k]];
+  }
+  built_ = true;
+  ++rebuilds_;
+}
+
+void ContactModel::add_forces(const State& /*state*/, const NodeView& view, double dt) {
+  evaluate(view, dt);
+}
+
+void ContactModel::evaluate(const NodeView& view, double dt) {
+  const double* x = view.x;
+  const double* y = view.y;
+  if (needs_rebuild(x, y)) rebuild(x, y);
+  ++evaluations_;
+
+  // Contactor frames of this configuration.
+  const Index n = ct_.size();
+#pragma omp parallel for schedule(static) if (n > parallel_threshold)
+  for (Index i = 0; i < n; ++i) {
+    const Tri3& t = ct_.nodes[i];
+    const double x0 = x[t[0]], y0 = y[t[0]];
+    const double g11 = x[t[1]] - x0, g12 = x[t[2]] - x0;
+    const double g21 = y[t[1]] - y0, g22 = y[t[2]] - y0;
+    const double inv = 1.0 / (g11 * g22 - g12 * g21);
+    frames_[i] = {x0, y0, g22 * inv, -g12 * inv, -g21 * inv, g11 * inv};
+  }
+
+  // Targets in parallel, each thread a contiguous range (schedule(static)), into its own buffer.
+  current_ ^= 1;
+  const int threads = omp_get_max_threads();
+  records_.resize(static_cast<std::size_t>(threads));
+  for (auto& r : records_) r.clear();
+  std::uint64_t overflows = 0;
+#pragma omp parallel reduction(+ : overflows) if (n > parallel_threshold / 4)
+  {
+    std::vector<ContactPoint>& out = records_[static_cast<std::size_t>(omp_get_thread_num())];
+#pragma omp for schedule(static)
+    for (Index t = 0; t < n; ++t) evaluate_target(t, view, dt, out, overflows);
+  }
+  history_overflows_ += overflows;
+
+  // Deterministic scatter in target order.
+  double* fx = view.fx;
+  double* fy = view.fy;
+  double potential = 0.0, dissipated = 0.0;
+  for (const auto& buffer : records_) {
+    for (const ContactPoint& p : buffer) {
+      const double wa = 1.0 - p.s, wb = p.s;
+      fx[p.a] += wa * p.force.x;
+      fy[p.a] += wa * p.force.y;
+      fx[p.b] += wb * p.force.x;
+      fy[p.b] += wb * p.force.y;
+      for (int i = 0; i < 3; ++i) {
+        fx[p.c[i]] -= p.lambda[i] * p.force.x;
+        fy[p.c[i]] -= p.lambda[i] * p.force.y;
+      }
+      potential += p.energy;
+      dissipated += p.dissipation;
+    }
+  }
+  potential_ = potential;
+  dissipated_ = dissipated;
+}
+
+void ContactModel::evaluate_target(Index t, const NodeView& view, double dt, std::vector<ContactPoint>& out,
+                                   std::uint64_t& overflows) {
+  const double* x = view.x;
+  const double* y = view.y;
+  const double* vx = view.vx;
+  const double* vy = view.vy;
+  const int ppe = params_.points_per_edge;
+  const Tri3& tn = ct_.nodes[t];
+  const std::uint8_t mask = ct_.boundary_mask[t];
+  const Index point_base = ct_.edge_begin[t] * static_cast<Index>(ppe);
+  const int npoints = static_cast<int>(ct_.edge_begin[t + 1] - ct_.edge_begin[t]) * ppe;
+
+  const std::uint8_t* count_old = history_count_[current_ ^ 1].data();
+  const History* hist_old = history_[current_ ^ 1].data();
+  std::uint8_t* count_new = history_count_[current_].data();
+  History* hist_new = history_[current_].data();
+  for (int p = 0; p < npoints; ++p) count_new[point_base + p] = 0;
+
+  const Index adj_begin = adjacency_begin_[t], adj_end = adjacency_begin_[t + 1];
+  if (adj_begin == adj_end) return;
+
+  // The target points of this triangle.
+  double px[max_points_per_triangle], py[max_points_per_triangle], ps[max_points_per_triangle];
+  Index pa[max_points_per_triangle], pb[max_points_per_triangle];
+  double tributary[3];
+  {
+    int p = 0, slot = 0;
+    for (int e = 0; e < 3; ++e) {
+      if (!(mask & (1u << e))) continue;
+      const Index a = tn[e], b = tn[(e + 1) % 3];
+      tributary[slot] = std::hypot(x[b] - x[a], y[b] - y[a]) / ppe;
+      for (int k = 0; k < ppe; ++k, ++p) {
+        const double s = target_point_parameter(k, ppe);
+        px[p] = (1.0 - s) * x[a] + s * x[b];
+        py[p] = (1.0 - s) * y[a] + s * y[b];
+        ps[p] = s;
+        pa[p] = a;
+        pb[p] = b;
+      }
+      ++slot;
+    }
+  }
+
+  const double penalty = params_.penalty;
+  const double th = thickness_;
+  const BodyKind target_kind = static_cast<BodyKind>(body_kind_[ct_.body[t]]);
+  double best[max_points_per_triangle];
+  Index best_c[max_points_per_triangle];
+
+  for (Index g = adj_begin; g < adj_end;) {
+    // One contactor body: candidates [g, h).
+    const Index body = adjacency_[g].body;
+    Index h = g;
+    for (int p = 0; p < npoints; ++p) best[p] = 0.0;
+    bool any = false;
+    for (; h < adj_end && adjacency_[h].body == body; ++h) {
+      const Index c = adjacency_[h].triangle;
+      const Frame f = frames_[c];
+      for (int p = 0; p < npoints; ++p) {
+        const double dx = px[p] - f.x0, dy = py[p] - f.y0;
+        const double l1 = f.a * dx + f.b * dy;
+        const double l2 = f.c * dx + f.d * dy;
+        const double l0 = 1.0 - l1 - l2;
+        const double lmin = std::min(l0, std::min(l1, l2));
+        if (lmin > best[p]) {
+          best[p] = lmin;
+          best_c[p] = c;
+          any = true;
+        }
+      }
+    }
+    g = h;
+    if (!any) continue;
+
+    const double mu = params_.friction_between(target_kind, static_cast<BodyKind>(body_kind_[body]));
+    for (int p = 0; p < npoints; ++p) {
+      if (!(best[p] > 0.0)) continue;
+      const Index c = best_c[p];
+      const Tri3& cn = ct_.nodes[c];
+      const Frame f = frames_[c];
+      const double dx = px[p] - f.x0, dy = py[p] - f.y0;
+      const double l1 = f.a * dx + f.b * dy;
+      const double l2 = f.c * dx + f.d * dy;
+      const std::array<double, 3> lambda{1.0 - l1 - l2, l1, l2};
+      const int i = smallest_coordinate(lambda);
+      const double lmin = lambda[static_cast<std::size_t>(i)];
+      const Index v1 = cn[static_cast<std::size_t>((i + 1) % 3)],
+                  v2 = cn[static_cast<std::size_t>((i + 2) % 3)];
+      const Vec2 edge{x[v2] - x[v1], y[v2] - y[v1]};
+      const double lc = norm(edge);
+      const Vec2 normal{edge.y / lc, -edge.x / lc};
+      const double twice_area = 1.0 / (f.a * f.d - f.b * f.c);
+      const double height = twice_area / lc;
+      const int slot = p / ppe;
+      const double area = tributary[slot];
+      const double fn = penalty_normal_force(area, penalty, lmin, th);
+
+      // Friction history of (point, contactor body). The friction acts along its reference edge:
+      // the contacting edge e*, except where e* is an interior edge of the contactor body (within
+      // about one penetration depth of a surface node) and the history has a boundary edge, which
+      // then stays the reference.
+      const Index point = point_base + static_cast<Index>(p);
+      Index reference = 4 * c + static_cast<Index>(i);
+      Vec2 ref_edge = edge;
+      double ref_length = lc;
+      double slip = 0.0;
+      for (int j = 0; j < count_old[point]; ++j) {
+        const History& old = hist_old[static_cast<std::size_t>(point) * history_slots + j];
+        if (old.body != body) continue;
+        slip = old.slip;
+        if (old.edge != reference) {
+          const Vec2 old_edge = edge_vector(old.edge, x, y);
+          const double old_length = norm(old_edge);
+          if (!is_boundary_edge(reference) && is_boundary_edge(old.edge)) {
+            reference = old.edge;
+            ref_edge = old_edge;
+            ref_length = old_length;
+          } else {
+            // Moved into another element or onto another edge of the same body: project.
+            slip *= dot(old_edge, edge) / (old_length * lc);
+          }
+        }
+        break;
+      }
+      const Vec2 tangent = (1.0 / ref_length) * ref_edge;
+      const Index a = pa[p], b = pb[p];
+      const double s = ps[p];
+      const Vec2 vt{(1.0 - s) * vx[a] + s * vx[b], (1.0 - s) * vy[a] + s * vy[b]};
+      const Vec2 vc{lambda[0] * vx[cn[0]] + lambda[1] * vx[cn[1]] + lambda[2] * vx[cn[2]],
+                    lambda[0] * vy[cn[0]] + lambda[1] * vy[cn[1]] + lambda[2] * vy[cn[2]]};
+      const double slip_rate = dot(vt - vc, tangent);
+      const double kt = area * penalty * th / ref_length;
+      const FrictionUpdate fr = friction_update(slip, slip_rate, dt, kt, mu * fn);
+
+      const std::uint8_t used = count_new[point];
+      if (used < history_slots) {
+        hist_new[static_cast<std::size_t>(point) * history_slots + used] = {body, reference, fr.slip};
+        count_new[point] = static_cast<std::uint8_t>(used + 1);
+      } else {
+        ++overflows;
+      }
+
+      ContactPoint cp;
+      cp.a = a;
+      cp.b = b;
+      cp.c = cn;
+      cp.target = t;
+      cp.contactor = c;
+      cp.s = s;
+      cp.lambda = lambda;
+      cp.normal = normal;
+      cp.normal_force = fn;
+      cp.tangential_force = fr.force;
+      cp.force = fn * normal - fr.force * tangent;
+      cp.energy = penalty_energy(area, penalty, lmin, height, th);
+      cp.dissipation = fr.force * slip_rate * dt;
+      out.push_back(cp);
+    }
+  }
+}
+
+void ContactModel::save(Blob& blob) const {
+  const std::vector<std::uint8_t>& count = history_count_[current_];
+  const std::vector<History>& slots = history_[current_];
+  std::vector<std::int64_t> point, body, edge;
+  std::vector<double> slip;
+  for (std::size_t p = 0; p < count.size(); ++p) {
+    for (int j = 0; j < count[p]; ++j) {
+      const History& h = slots[p * history_slots + static_cast<std::size_t>(j)];
+      point.push_back(static_cast<std::int64_t>(p));
+      body.push_back(h.body);
+      edge.push_back(h.edge);
+      slip.push_back(h.slip);
+    }
+  }
+  blob.ints["contact_history_point"] = std::move(point);
+  blob.ints["contact_history_body"] = std::move(body);
+  blob.ints["contact_history_edge"] = std::move(edge);
+  blob.doubles["contact_history_slip"] = std::move(slip);
+  blob.ints["contact_counters"] = {static_cast<std::int64_t>(evaluations_),
+                                   static_cast<std::int64_t>(rebuilds_),
+                                   static_cast<std::int64_t>(history_overflows_),
+                                   static_cast<std::int64_t>(count.size()), params_.points_per_edge};
+}
+
+void ContactModel::restore(const Blob& blob) {
+  const auto& counters = blob.get_ints("contact_counters");
+  const auto& point = blob.get_ints("contact_history_point");
+  const auto& body = blob.get_ints("contact_history_body");
+  const auto& edge = blob.get_ints("contact_history_edge");
+  const auto& slip = blob.get_doubles("contact_history_slip");
+  const std::size_t points = history_count_[0].size();
+  if (counters.size() != 5 || counters[3] != static_cast<std::int64_t>(points) ||
+      counters[4] != params_.points_per_edge) {
+    fail("checkpoint: the contact history does not fit this model ({} target points, {} per edge)", points,
+         params_.points_per_edge);
+  }
+  if (body.size() != point.size() || edge.size() != point.size() || slip.size() != point.size()) {
+    fail("checkpoint: the contact history arrays have different lengths");
+  }
+  const int target = current_;
+  std::fill(history_count_[target].begin(), history_count_[target].end(), 0);
+  for (std::size_t k = 0; k < point.size(); ++k) {
+    const std::int64_t p = point[k];
+    if (p < 0 || static_cast<std::size_t>(p) >= points || body[k] < 0 || edge[k] < 0 ||
+        static_cast<std::size_t>(edge[k] / 4) >= ct_.size() || edge[k] % 4 > 2) {
+      fail("checkpoint: contact history entry {} is out of range", k);
+    }
+    std::uint8_t& c = history_count_[target][static_cast<std::size_t>(p)];
+    if (c >= history_slots) fail("checkpoint: contact history point {} has too many entries", p);
+    history_[target][static_cast<std::size_t>(p) * history_slots + c] = {
+        static_cast<Index>(body[k]), static_cast<Index>(edge[k]), slip[k]};
+    ++c;
+  }
+  evaluations_ = static_cast<std::uint64_t>(counters[0]);
+  rebuilds_ = static_cast<std::uint64_t>(counters[1]);
+  history_overflows_ = static_cast<std::uint64_t>(counters[2]);
+  built_ = false;
+  for (auto& r : records_) r.clear();
+  potential_ = dissipated_ = 0.0;
+}
+
+std::vector<ContactPoint> ContactModel::contact_points() const {
+  std::vector<ContactPoint> all;
+  for (const auto& r : records_) all.insert(all.end(), r.begin(), r.end());
+  return all;
+}
+
+std::vector<BodyPairForce> ContactModel::body_pair_forces() const {
+  std::map<std::pair<Index, Index>, BodyPairForce> sums;
+  for (const auto& buffer : records_) {
+    for (const ContactPoint& p : buffer) {
+      const Index bt = ct_.body[p.target], bc = ct_.body[p.contactor];
+      const bool first = bt < bc;
+      BodyPairForce& s = sums[first ? std::pair{bt, bc} : std::pair{bc, bt}];
+      s.body_a = first ? bt : bc;
+      s.body_b = first ? bc : bt;
+      s.force += first ? p.force : -p.force;
+      ++s.points;
+    }
+  }
+  std::vector<BodyPairForce> out;
+  out.reserve(sums.size());
+  for (const auto& [key, value] : sums) out.push_back(value);
+  return out;
+}
+
+KindPairForces ContactModel::kind_pair_forces() const {
+  KindPairForces k;
+  for (const auto& buffer : records_) {
+    for (const ContactPoint& p : buffer) {
+      const int kt = body_kind_[ct_.body[p.target]], kc = body_kind_[ct_.body[p.contactor]];
+      k.force[kt][kc] += p.force;
+      k.force[kc][kt] -= p.force;
+      ++k.points[kt][kc];
+      if (kt != kc) ++k.points[kc][kt];
+    }
+  }
+  return k;
+}
+
+Vec2 ContactModel::force_on_body(Index body, BodyKind from) const {
+  Vec2 f;
+  const auto kind = static_cast<std::uint8_t>(from);
+  for (const auto& buffer : records_) {
+    for (const ContactPoint& p : buffer) {
+      const Index bt = ct_.body[p.target], bc = ct_.body[p.contactor];
+      if (bt == body && body_kind_[bc] == kind) f += p.force;
+      if (bc == body && body_kind_[bt] == kind) f -= p.force;
+    }
+  }
+  return f;
+}
+
+}  // namespace gouge

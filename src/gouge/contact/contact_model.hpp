@@ -1,0 +1,186 @@
+// Triangle-to-point penalty contact with Coulomb friction (G18 eqs. 2-4; PHYSICS.md 4.2), with the
+// linear-cost detection of PHYSICS.md 5.2, as a ForceContributor of the Stepper:
+//
+//   gouge::ContactParams params;               // [contact]: penalty, friction, points per edge, skin
+//   params.validate();
+//   gouge::ContactModel contact(model.mesh, model.thickness, params);
+//   gouge::Stepper stepper(model, state, dt);
+//   stepper.add_contributor(contact);          // the stepper calls add_forces once per step
+//
+// One evaluation (add_forces):
+//  1. Skin check: if a node of a contact triangle has moved more than skin/2 since the pairs were
+//     built (or none were built yet), the candidate pairs are rebuilt (broad_phase.hpp).
+//  2. Every contact triangle T is a target: points_per_edge points on each of its boundary edges,
+//     tested against every candidate triangle C paired with T, so that each pair is evaluated in
+//     both roles exactly once. Per point and contactor body the deepest containing triangle (all
+//     barycentric coordinates > 0, largest lambda_min) gives the contact: normal force
+//     A E_p lambda_min t along the outward unit normal of C's edge opposite the smallest lambda,
+//     friction per friction_update() with the history of the (T, edge, point, contactor body).
+//  3. The force F on the point goes to the target edge's nodes with weights (1 - s, s) and -F to
+//     C's nodes with weights lambda_i: linear and angular momentum are conserved exactly.
+// Forces are computed in parallel (OpenMP, per-thread buffers in target order) and added to the
+// nodes in one serial pass in target order: the forces are bitwise the same for any number of
+// threads.
+//
+// Friction history: a slip d per (target point, contactor body), measured along the tangent of
+// its reference edge, the contacting edge (C, e*). It survives pair rebuilds; when the point's
+// contacting element or edge changes within the same body, d is projected onto the new tangent,
+// d <- d (t_old . t_new), with both tangents in the current configuration; it is dropped as soon
+// as the point is inside no contact triangle of that body. Where e* is an interior edge of the
+// contactor body (a point within about one penetration depth of a surface node, in the element
+// whose vertex touches the surface there) and the history already has a boundary edge, that
+// boundary edge stays the reference of the friction (its tangent and length l_c), so that passing
+// a surface node does not turn the slip through 90 degrees and lose it; the normal force still
+// uses e*. Storage: a fixed number of slots per target point in flat
+// arrays (double-buffered), no node-based containers.
+//
+// Energies: potential_energy() = sum over active points of (1/2) k_p h^2 (PHYSICS.md 7.5);
+// dissipated_last_step() = sum of f_T v_r dt, the work of the tangential forces in the step
+// (positive while sliding; while sticking it is the elastic work of the tangential springs, which
+// the return map dissipates when the contact ends).
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <vector>
+
+#include "gouge/contact/broad_phase.hpp"
+#include "gouge/contact/contact_params.hpp"
+#include "gouge/contact/contact_triangles.hpp"
+#include "gouge/core/blob.hpp"
+#include "gouge/solver/force_contributor.hpp"
+
+namespace gouge {
+
+// One active contact of the last evaluation: a target point on edge (a, b) of a target triangle,
+// at a - > b parameter s, inside contactor triangle (c[0], c[1], c[2]) with barycentric coordinates
+// lambda. `force` acts on the target point (its opposite on the contactor).
+struct ContactPoint {
+  Index a = 0, b = 0;
+  std::array<Index, 3> c{};
+  Index target = 0;     // contact-triangle index of the target
+  Index contactor = 0;  // contact-triangle index of the contactor
+  double s = 0.0;
+  std::array<double, 3> lambda{};
+  Vec2 normal;                    // outward unit normal of the contacting edge
+  double normal_force = 0.0;      // f_N (N)
+  double tangential_force = 0.0;  // f_T (N); the force on the point is f_N n - f_T t_T
+  Vec2 force;                     // on the target point (N)
+  double energy = 0.0;            // (1/2) k_p h^2 (J)
+  double dissipation = 0.0;       // f_T v_r dt (J)
+};
+
+// Summed contact force between two bodies in the last evaluation.
+struct BodyPairForce {
+  Index body_a = 0, body_b = 0;  // body_a < body_b
+  Vec2 force;                    // on body_a from body_b (N); on body_b it is -force
+  Index points = 0;              // active target points of both roles
+};
+
+// force[a][b]: total contact force on the bodies of kind a from the bodies of kind b (N);
+// points[a][b] (= points[b][a]): active target points between them. Contacts between bodies of
+// one kind are in force[a][a] (their sum is zero: the forces are internal).
+struct KindPairForces {
+  std::array<std::array<Vec2, body_kind_count>, body_kind_count> force{};
+  std::array<std::array<Index, body_kind_count>, body_kind_count> points{};
+};
+
+class ContactModel final : public ForceContributor {
+ public:
+  // Validates params (gouge::Error naming contact.<key>) and collects the contact triangles of the
+  // finalized mesh. thickness: the out-of-plane thickness t (m).
+  ContactModel(const Mesh& mesh, double thickness, const ContactParams& params);
+
+  // ForceContributor: one evaluation at positions view.x/y and velocities view.vx/vy (v^{n-1/2}),
+  // adding the contact forces to view.fx/fy and advancing the friction history by dt.
+  void add_forces(const State& state, const NodeView& view, double dt) override;
+  double potential_energy() const override { return potential_; }
+  double dissipated_last_step() const override { return dissipated_; }
+
+  // The same as add_forces, without a State (tests, tools).
+  void evaluate(const NodeView& view, double dt);
+
+  // Changes the friction coefficient of a pair of body kinds from the next evaluation on.
+  void set_friction(BodyKind a, BodyKind b, double mu);
+  const ContactParams& params() const { return params_; }
+  // The skin in use (m): params.skin, or the automatic value when params.skin is 0.
+  double skin() const { return skin_; }
+
+  // Statistics.
+  std::uint64_t evaluations() const { return evaluations_; }
+  std::uint64_t rebuilds() const { return rebuilds_; }
+  std::size_t pair_count() const { return pairs_.size(); }
+  std::size_t active_point_count() const;
+  // Contacts that found every history slot of their target point taken (their slip restarts from
+  // zero at the next step); expected to stay 0.
+  std::uint64_t history_overflows() const { return history_overflows_; }
+  const ContactTriangles& triangles() const { return ct_; }
+  const std::vector<CandidatePair>& pairs() const { return pairs_; }
+
+  // Observers of the last evaluation (computed when called; they do not change the state).
+  std::vector<ContactPoint> contact_points() const;     // in target order
+  std::vector<BodyPairForce> body_pair_forces() const;  // sorted by (body_a, body_b)
+  KindPairForces kind_pair_forces() const;
+  // Total force on `body` from every body of kind `from` (N), and the active points.
+  Vec2 force_on_body(Index body, BodyKind from) const;
+
+  // Restart state (the friction history and the counters) for checkpoints: arrays named
+  // contact_history_* and contact_counters. restore() checks that the arrays fit this model (same
+  // mesh and points per edge) and makes the next evaluation rebuild the pairs; a restored run
+  // computes the same forces as the uninterrupted one.
+  void save(Blob& blob) const;
+  void restore(const Blob& blob);
+
+  static constexpr int history_slots = 4;  // contactor bodies remembered per target point
+
+ private:
+  struct Frame {  // contactor geometry of one step: vertex 0 and G^-1, G = [x1 - x0 | x2 - x0]
+    double x0, y0, a, b, c, d;
+  };
+  struct Candidate {
+    Index triangle;
+    Index body;
+  };
+  struct History {
+    Index body = 0;
+    Index edge = 0;  // 4 * contactor triangle + vertex opposite the contacting edge
+    double slip = 0.0;
+  };
+
+  // Edge codes 4 c + i name the edge of contact triangle c opposite its vertex i.
+  bool is_boundary_edge(Index code) const {
+    return (ct_.boundary_mask[code / 4] >> ((code % 4 + 1) % 3)) & 1u;
+  }
+  Vec2 edge_vector(Index code, const double* x, const double* y) const {
+    const Tri3& t = ct_.nodes[code / 4];
+    const Index u1 = t[(code % 4 + 1) % 3], u2 = t[(code % 4 + 2) % 3];
+    return {x[u2] - x[u1], y[u2] - y[u1]};
+  }
+  void rebuild(const double* x, const double* y);
+  bool needs_rebuild(const double* x, const double* y) const;
+  void evaluate_target(Index t, const NodeView& view, double dt, std::vector<ContactPoint>& out,
+                       std::uint64_t& overflows);
+
+  double thickness_;
+  ContactParams params_;
+  double skin_ = 0.0;
+  ContactTriangles ct_;
+  BroadPhase broad_;
+  std::vector<CandidatePair> pairs_;
+  std::vector<Index> adjacency_begin_;
+  std::vector<Candidate> adjacency_;
+  std::vector<double> x_build_, y_build_;  // contact-node positions at the last build
+  std::vector<Frame> frames_;
+  std::vector<std::uint8_t> body_kind_;  // per body
+  // Friction history, double-buffered: history_count_[i][p] slots of point p are valid in
+  // history_[i][p * history_slots + j]. current_ selects the buffer written by the last evaluation.
+  std::array<std::vector<std::uint8_t>, 2> history_count_;
+  std::array<std::vector<History>, 2> history_;
+  int current_ = 0;
+  std::vector<std::vector<ContactPoint>> records_;  // per thread, in target order
+  double potential_ = 0.0, dissipated_ = 0.0;
+  std::uint64_t evaluations_ = 0, rebuilds_ = 0, history_overflows_ = 0;
+  bool built_ = false;
+};
+
+}  // namespace gouge

@@ -1,0 +1,59 @@
+// Parameters of the penalty contact model (PHYSICS.md sections 4.2 and 5.2), the values of the
+// `[contact]` configuration table. A plain struct: the config reader fills it and calls validate(),
+// which checks every value once (DESIGN.md section 8) and names the key, the value and the range.
+//
+//   [contact]
+//   penalty = 4e9            # E_p, Pa
+//   points_per_edge = 3      # target points n_t on every boundary edge
+//   skin = 0.0               # Verlet skin, m (0: 0.1 x the mean boundary-edge length)
+//   [contact.friction]       # Coulomb coefficient per pair of body kinds
+//   default = 0.15
+//   grain_plate = 0.15       # keys <kind>_<kind>, kinds in the order grain, plate, foam, bar, block
+#pragma once
+
+#include <array>
+#include <string>
+
+#include "gouge/mesh/mesh.hpp"
+
+namespace gouge {
+
+struct ContactParams {
+  // Penalty parameter E_p of the normal force f_N = A E_p (h/H) t and of the tangential spring
+  // A E_p d / l_c (Pa). G18 uses 10 x the grains' Young's modulus: 4 GPa. Range: > 0.
+  double penalty = 4e9;
+  // Target points per boundary edge, at the midpoint-rule positions s_k = (k - 1/2)/n_t.
+  // Range: 1 to 16.
+  int points_per_edge = 3;
+  // Verlet skin (m): candidate pairs are the contact triangles whose bounding circles are closer
+  // than `skin`; they are rebuilt when a node has moved more than skin/2 since the last build.
+  // 0 selects 0.1 x the mean length of the boundary edges. Range: >= 0.
+  double skin = 0.0;
+  // Coulomb friction coefficient mu for every pair of body kinds, indexed by BodyKind; symmetric.
+  // Range: 0 to 10. G18: 0.15 for grain-grain and grain-plate contacts.
+  std::array<std::array<double, body_kind_count>, body_kind_count> friction = default_friction(0.15);
+
+  double friction_between(BodyKind a, BodyKind b) const {
+    return friction[static_cast<int>(a)][static_cast<int>(b)];
+  }
+  // Sets mu for the pair (a, b) in both orders.
+  void set_friction(BodyKind a, BodyKind b, double mu);
+  // Sets mu for every pair of body kinds.
+  void set_friction_all(double mu) { friction = default_friction(mu); }
+
+  // Throws gouge::Error naming `contact.<key>`, the value and the allowed range (for friction:
+  // `contact.friction.<kind>_<kind>`, also when the table is not symmetric).
+  void validate() const;
+
+  // "grain_plate": the key of a pair of kinds in `[contact.friction]`, the kind that comes first
+  // in the BodyKind order first.
+  static std::string friction_key(BodyKind a, BodyKind b);
+
+  static std::array<std::array<double, body_kind_count>, body_kind_count> default_friction(double mu) {
+    std::array<std::array<double, body_kind_count>, body_kind_count> f{};
+    for (auto& row : f) row.fill(mu);
+    return f;
+  }
+};
+
+}  // namespace gouge

@@ -1,0 +1,404 @@
+// Tests of the contact model (PHYSICS.md 4.2) on small configurations worked by hand: the normal
+// and friction forces of one pair, exact conservation of linear and angular momentum by the force
+// distribution, both roles evaluated once, friction history carried when a target point passes
+// into the neighbouring element of the contactor body and dropped when contact ends, observers,
+// restart, thread-count independence, and the contact stable time step.
+#include <gtest/gtest.h>
+#include <omp.h>
+
+#include <cmath>
+#include <numbers>
+#include <optional>
+#include <set>
+
+#include "../verification/test_contact_support.hpp"
+#include "gouge/contact/contact_model.hpp"
+#include "gouge/core/rng.hpp"
+#include "gouge/mesh/generators.hpp"
+#include "gouge/solver/stepper.hpp"
+#include "gouge/solver/time_step.hpp"
+
+namespace {
+
+using namespace gouge;
+
+BodyMesh single_triangle(Vec2 a, Vec2 b, Vec2 c) {
+  BodyMesh m;
+  m.nodes = {a, b, c};
+  m.tri3.push_back({0, 1, 2});
+  return m;
+}
+
+struct Arrays {
+  std::vector<double> x, y, vx, vy, fx, fy;
+  explicit Arrays(const Mesh& mesh)
+      : x(mesh.x0), y(mesh.y0), vx(x.size(), 0.0), vy(x.size(), 0.0), fx(x.size(), 0.0), fy(x.size(), 0.0) {}
+  NodeView view() { return {x.data(), y.data(), vx.data(), vy.data(), fx.data(), fy.data()}; }
+  void zero_forces() {
+    std::fill(fx.begin(), fx.end(), 0.0);
+    std::fill(fy.begin(), fy.end(), 0.0);
+  }
+};
+
+// Target A, a triangle whose top edge (1.5, -0.9) -> (0.5, -0.9) lies 0.1 inside contactor B, a
+// triangle with bottom edge y = -1 and height 2 onto it. Only A's top edge has points inside B
+// (the points of B's edges and A's other edges are outside the other triangle).
+Mesh hand_pair() {
+  Mesh mesh;
+  mesh.add_body("A", BodyKind::grain, 0, single_triangle({1.5, -0.9}, {0.5, -0.9}, {1.0, -2.0}));
+  mesh.add_body("B", BodyKind::plate, 0, single_triangle({-1.0, -1.0}, {5.0, -1.0}, {2.0, 1.0}));
+  mesh.finalize();
+  return mesh;
+}
+
+TEST(ContactModel, NormalForceOfOnePairByHand) {
+  const Mesh mesh = hand_pair();
+  ContactParams p;
+  p.penalty = 1e6;
+  p.set_friction_all(0.0);
+  const double t = 0.01;
+  ContactModel contact(mesh, t, p);
+  Arrays a(mesh);
+  contact.evaluate(a.view(), 1e-3);
+  // Three points, each A = 1/3, h/H = 0.1/2 = 0.05: f_N = (1/3) 1e6 0.05 0.01 = 166.67 N along the
+  // outward normal (0, -1) of B's bottom edge; energy per point (1/2) A E_p t H (h/H)^2 = 8.333 J.
+  ASSERT_EQ(contact.active_point_count(), 3u);
+  const double fn = 1.0 / 3.0 * 1e6 * 0.05 * t;
+  for (const ContactPoint& c : contact.contact_points()) {
+    EXPECT_NEAR(c.normal_force, fn, 1e-9);
+    EXPECT_NEAR(c.normal.x, 0.0, 1e-15);
+    EXPECT_NEAR(c.normal.y, -1.0, 1e-15);
+    EXPECT_NEAR(c.lambda[2], 0.05, 1e-14);
+  }
+  EXPECT_NEAR(a.fx[0], 0.0, 1e-9);
+  EXPECT_NEAR(a.fy[0], -1.5 * fn, 1e-9);  // node (1.5, -0.9): weights 5/6 + 1/2 + 1/6
+  EXPECT_NEAR(a.fy[1], -1.5 * fn, 1e-9);
+  EXPECT_NEAR(a.fy[2], 0.0, 1e-12);
+  EXPECT_NEAR(a.fy[3] + a.fy[4] + a.fy[5], 3.0 * fn, 1e-9);
+  EXPECT_NEAR(contact.potential_energy(), 3.0 * 0.5 / 3.0 * 1e6 * t * 2.0 * 0.05 * 0.05, 1e-9);
+  EXPECT_EQ(contact.dissipated_last_step(), 0.0);
+  std::printf("force on A: (%.6f, %.6f) N, expected (0, %.6f); penalty energy %.6f J, expected 25\n",
+              a.fx[0] + a.fx[1] + a.fx[2], a.fy[0] + a.fy[1] + a.fy[2], -3.0 * fn,
+              contact.potential_energy());
+}
+
+TEST(ContactModel, SlidingFrictionOpposesTheSlipAtTheCap) {
+  const Mesh mesh = hand_pair();
+  ContactParams p;
+  p.penalty = 1e6;
+  p.set_friction_all(0.2);
+  const double t = 0.01, dt = 0.1;
+  ContactModel contact(mesh, t, p);
+  Arrays a(mesh);
+  for (Index v = 0; v < 3; ++v) a.vx[v] = 1.0;  // A slides in +x relative to B
+  contact.evaluate(a.view(), dt);
+  // Trial force k_t d = (A E_p t / l_c) v dt = (1/3 1e6 0.01 / 6) 0.1 = 55.6 N > mu f_N = 33.3 N:
+  // sliding at the cap, force -33.3 N x on every point, work f_T v_r dt = 3.33 J per point.
+  const double fn = 1.0 / 3.0 * 1e6 * 0.05 * t;
+  for (const ContactPoint& c : contact.contact_points()) EXPECT_NEAR(c.tangential_force, 0.2 * fn, 1e-9);
+  EXPECT_NEAR(a.fx[0] + a.fx[1] + a.fx[2], -3.0 * 0.2 * fn, 1e-9);
+  EXPECT_NEAR(a.fx[3] + a.fx[4] + a.fx[5], 3.0 * 0.2 * fn, 1e-9);
+  EXPECT_NEAR(contact.dissipated_last_step(), 3.0 * 0.2 * fn * 1.0 * dt, 1e-9);
+}
+
+// Random overlapping triangles, random velocities, friction: the contact forces have zero
+// resultant and zero moment about the origin (PHYSICS.md 4.2 item 6), to round-off.
+TEST(ContactModel, ForcesConserveLinearAndAngularMomentum) {
+  int tested = 0;
+  double worst_force = 0.0, worst_moment = 0.0;
+  for (std::uint64_t seed = 1; seed <= 200; ++seed) {
+    Rng rng(seed);
+    auto random_triangle = [&](Vec2 centre) {
+      std::array<Vec2, 3> v;
+      for (int k = 0; k < 3; ++k) {
+        const double ang = 2.0 * std::numbers::pi * (k + rng.uniform(-0.3, 0.3)) / 3.0;
+        const double r = 1e-3 * rng.uniform(0.4, 1.0);
+        v[k] = centre + Vec2{r * std::cos(ang), r * std::sin(ang)};
+      }
+      return single_triangle(v[0], v[1], v[2]);
+    };
+    Mesh mesh;
+    mesh.add_body("A", BodyKind::grain, 0, random_triangle({0.0, 0.0}));
+    mesh.add_body("B", BodyKind::grain, 0,
+                  random_triangle({rng.uniform(-1e-3, 1e-3), rng.uniform(-1e-3, 1e-3)}));
+    mesh.finalize();
+    ContactParams p;
+    p.set_friction_all(0.5);
+    ContactModel contact(mesh, 1e-3, p);
+    Arrays a(mesh);
+    for (std::size_t v = 0; v < a.vx.size(); ++v) {
+      a.vx[v] = rng.uniform(-1.0, 1.0);
+      a.vy[v] = rng.uniform(-1.0, 1.0);
+    }
+    contact.evaluate(a.view(), 1e-7);
+    contact.evaluate(a.view(), 1e-7);  // second step: friction from a non-zero history
+    if (contact.active_point_count() == 0) continue;
+    ++tested;
+    Vec2 f;
+    double moment = 0.0, scale = 0.0;
+    for (std::size_t v = 0; v < a.x.size(); ++v) {
+      f += Vec2{a.fx[v], a.fy[v]};
+      moment += cross({a.x[v], a.y[v]}, {a.fx[v], a.fy[v]});
+      scale += std::hypot(a.fx[v], a.fy[v]);
+    }
+    worst_force = std::max(worst_force, norm(f) / scale);
+    worst_moment = std::max(worst_moment, std::fabs(moment) / (scale * 1e-3));
+  }
+  EXPECT_GT(tested, 50);
+  EXPECT_LT(worst_force, 1e-14);
+  EXPECT_LT(worst_moment, 1e-13);
+  std::printf("%d overlapping pairs: |sum F| / sum |F| <= %.2e, |sum x x F| / (sum |F| 1 mm) <= %.2e\n",
+              tested, worst_force, worst_moment);
+}
+
+// Each pair is evaluated in both roles exactly once: two identical squares overlapping
+// symmetrically give equal point counts and equal normal forces in the two roles.
+TEST(ContactModel, BothRolesAreEvaluatedOnce) {
+  Mesh mesh;
+  mesh.add_body("A", BodyKind::grain, 0, rectangle_tri3(1.0, 1.0, 1, 1));
+  mesh.add_body("B", BodyKind::grain, 0, rectangle_tri3(1.0, 1.0, 1, 1), {0.0, 0.99});
+  mesh.finalize();
+  ContactParams p;
+  p.penalty = 1e6;
+  ContactModel contact(mesh, 1.0, p);
+  Arrays a(mesh);
+  contact.evaluate(a.view(), 1e-3);
+  double role_a = 0.0, role_b = 0.0;
+  int points_a = 0, points_b = 0;
+  for (const ContactPoint& c : contact.contact_points()) {
+    if (mesh.node_body[c.a] == 0) {
+      role_a += c.normal_force;
+      ++points_a;
+    } else {
+      role_b += c.normal_force;
+      ++points_b;
+    }
+  }
+  EXPECT_EQ(points_a, 3);  // the top edge of A inside B
+  EXPECT_EQ(points_b, 3);  // the bottom edge of B inside A
+  EXPECT_NEAR(role_a, role_b, 1e-9 * role_a);
+  // Overlap 0.01 of height 1 (the triangle owning each edge): f = 1 * 1e6 * 0.01 per role.
+  EXPECT_NEAR(role_a + role_b, 2.0 * 1e6 * 0.01, 1e-6);
+}
+
+// A target point that has built up a tangential slip keeps it when it passes into the next
+// element of the contactor body: after one step of relative velocity the point is carried along
+// the surface of a strip of elements (positions moved, velocities zero, so no new slip) and its
+// tangential force stays k_t d. The history is dropped when the point leaves the body.
+TEST(ContactModel, HistoryIsCarriedIntoTheNeighbouringElementOfTheContactorBody) {
+  Mesh mesh;
+  // Contactor: a 4 x 1 strip of 8 triangles with its top at y = 0; target: a small triangle whose
+  // bottom edge, 0.1 long, lies 1e-4 below the top of the strip.
+  mesh.add_body("strip", BodyKind::plate, 0, rectangle_tri3(4.0, 1.0, 4, 1), {0.0, -1.0});
+  // Its point, at x = 0.353 + 0.01 k, passes the strip's surface nodes (x = 1, 2) 3e-3 away, outside
+  // the region of about one penetration depth round a node where the containing element's
+  // smallest coordinate is that of an interior edge and the normal force (and friction cap) dips.
+  mesh.add_body("slider", BodyKind::block, 0, single_triangle({0.303, -1e-4}, {0.403, -1e-4}, {0.353, 0.1}));
+  mesh.finalize();
+  ContactParams p;
+  p.penalty = 1e6;
+  p.points_per_edge = 1;
+  p.set_friction_all(10.0);
+  ContactModel contact(mesh, 1.0, p);
+  Arrays a(mesh);
+  const Index slider = mesh.bodies[1].node_begin;
+  auto own_point = [&]() -> std::optional<ContactPoint> {
+    for (const ContactPoint& c : contact.contact_points()) {
+      if (mesh.node_body[c.a] == 1) return c;
+    }
+    return std::nullopt;
+  };
+  // k_t = A E_p t / l_c with A = 0.1 and l_c = 1 (the strip's top edges); one step of v dt = 1e-4
+  // gives f_T = 10 N, below the cap mu f_N = 10 * (0.1 * 1e6 * 1e-4) = 100 N.
+  const double kt = 0.1 * 1e6 / 1.0, slip = 1e-4;
+  for (Index k = 0; k < 3; ++k) a.vx[slider + k] = 1.0;
+  contact.evaluate(a.view(), 1e-4);
+  ASSERT_TRUE(own_point());
+  EXPECT_NEAR(own_point()->force.x, -kt * slip, 1e-9);
+  for (Index k = 0; k < 3; ++k) a.vx[slider + k] = 0.0;
+  std::set<Index> contactors;
+  double worst = 0.0;
+  for (int step = 0; step < 250; ++step) {
+    for (Index k = 0; k < 3; ++k) a.x[slider + k] += 0.01;
+    a.zero_forces();
+    contact.evaluate(a.view(), 1e-4);
+    const auto own = own_point();
+    ASSERT_TRUE(own) << "step " << step;
+    contactors.insert(own->contactor);
+    worst = std::max(worst, std::fabs(own->force.x + kt * slip));
+  }
+  EXPECT_LT(worst, 1e-9);
+  EXPECT_GE(contactors.size(), 3u);  // crossed into at least two neighbouring elements
+  // Lift the slider off: contact ends and the history is dropped; back in contact it starts at 0.
+  for (Index k = 0; k < 3; ++k) a.y[slider + k] += 2e-4;
+  contact.evaluate(a.view(), 1e-4);
+  EXPECT_EQ(contact.active_point_count(), 0u);
+  for (Index k = 0; k < 3; ++k) a.y[slider + k] -= 2e-4;
+  contact.evaluate(a.view(), 1e-4);
+  ASSERT_TRUE(own_point());
+  EXPECT_EQ(own_point()->tangential_force, 0.0);
+  std::printf("slip carried over %zu contactor elements: |f_T - k_t d| <= %.2e N (k_t d = %.1f N)\n",
+              contactors.size(), worst, kt * slip);
+}
+
+TEST(ContactModel, ObserversSumTheForcesPerBodyPairAndKindPair) {
+  const Mesh mesh = hand_pair();
+  ContactParams p;
+  p.penalty = 1e6;
+  ContactModel contact(mesh, 0.01, p);
+  Arrays a(mesh);
+  contact.evaluate(a.view(), 1e-3);
+  const std::vector<BodyPairForce> pairs = contact.body_pair_forces();
+  ASSERT_EQ(pairs.size(), 1u);
+  EXPECT_EQ(pairs[0].body_a, 0u);
+  EXPECT_EQ(pairs[0].body_b, 1u);
+  EXPECT_EQ(pairs[0].points, 3u);
+  const double fa = a.fy[0] + a.fy[1] + a.fy[2];
+  EXPECT_NEAR(pairs[0].force.y, fa, 1e-9);
+  const KindPairForces k = contact.kind_pair_forces();
+  const int grain = static_cast<int>(BodyKind::grain), plate = static_cast<int>(BodyKind::plate);
+  EXPECT_NEAR(k.force[grain][plate].y, fa, 1e-9);
+  EXPECT_NEAR(k.force[plate][grain].y, -fa, 1e-9);
+  EXPECT_EQ(k.points[grain][plate], 3u);
+  EXPECT_EQ(k.points[plate][grain], 3u);
+  EXPECT_NEAR(contact.force_on_body(1, BodyKind::grain).y, -fa, 1e-9);
+  EXPECT_NEAR(contact.force_on_body(0, BodyKind::plate).y, fa, 1e-9);
+  EXPECT_EQ(contact.force_on_body(0, BodyKind::grain).y, 0.0);
+}
+
+// A 7 x 7 block of grains (588 contact triangles, enough for the parallel loops) implodes with
+// a swirl and collides with friction; every node position after 400 steps is bitwise the same at 1
+// and 2 threads, and after a save/restore of the contact model at step 200.
+struct Collision {
+  Model model;
+  State state;
+  ContactParams params;
+  Collision() {
+    model.materials.push_back(contact_test::elastic("grain", 1150.0, 0.4e9, 0.4));
+    const double pitch = 1.565e-3, rate = 1000.0;
+    for (int i = 0; i < 7; ++i) {
+      for (int j = 0; j < 7; ++j) {
+        // Alternate orientations put vertices against edges.
+        model.mesh.add_body(
+            fmt::format("g{}", 7 * i + j), BodyKind::grain, 0,
+            contact_test::rotated(grain_12gon(1.6e-3), (i + j) % 2 ? std::numbers::pi / 12 : 0.0),
+            {pitch * i, pitch * j});
+      }
+    }
+    model.prepare();
+    state = State::at_rest(model);
+    const double c = 3.0 * pitch;
+    for (Index v = 0; v < model.mesh.node_count(); ++v) {
+      state.vx[v] = -rate * (state.x[v] - c) + 0.3 * rate * (state.y[v] - c);
+      state.vy[v] = -rate * (state.y[v] - c);
+    }
+    params.set_friction_all(0.3);
+  }
+};
+
+std::vector<double> run_collision(int threads, int steps, bool restart) {
+  const int saved = omp_get_max_threads();
+  omp_set_num_threads(threads);
+  Collision c;
+  auto contact = std::make_unique<ContactModel>(c.model.mesh, c.model.thickness, c.params);
+  Stepper stepper(c.model, c.state, 2e-8);
+  stepper.add_contributor(*contact);
+  std::size_t most = 0;
+  for (int s = 0; s < steps; ++s) {
+    most = std::max(most, contact->active_point_count());
+    if (restart && s == steps / 2) {
+      Blob blob;
+      contact->save(blob);
+      contact = std::make_unique<ContactModel>(c.model.mesh, c.model.thickness, c.params);
+      contact->restore(blob);
+      Stepper fresh(c.model, c.state, 2e-8);
+      fresh.add_contributor(*contact);
+      for (int r = s; r < steps; ++r) fresh.step();
+      break;
+    }
+    stepper.step();
+  }
+  omp_set_num_threads(saved);
+  std::vector<double> out(c.state.x);
+  out.insert(out.end(), c.state.y.begin(), c.state.y.end());
+  out.push_back(static_cast<double>(most));
+  return out;
+}
+
+TEST(ContactModel, ResultsDoNotDependOnTheNumberOfThreads) {
+  const std::vector<double> one = run_collision(1, 400, false);
+  const std::vector<double> two = run_collision(2, 400, false);
+  EXPECT_GT(one.back(), 100.0);  // the grains came into contact
+  ASSERT_EQ(one.size(), two.size());
+  std::size_t differ = 0;
+  for (std::size_t i = 0; i < one.size(); ++i) differ += one[i] != two[i];
+  EXPECT_EQ(differ, 0u) << "positions differ between 1 and 2 threads";
+  std::printf("up to %.0f active points; %zu of %zu values differ between 1 and 2 threads\n", one.back(),
+              differ, one.size());
+}
+
+TEST(ContactModel, RestartGivesTheSameResult) {
+  const std::vector<double> straight = run_collision(1, 400, false);
+  const std::vector<double> restarted = run_collision(1, 400, true);
+  ASSERT_EQ(straight.size(), restarted.size());
+  std::size_t differ = 0;
+  for (std::size_t i = 0; i + 1 < straight.size(); ++i) differ += straight[i] != restarted[i];
+  EXPECT_EQ(differ, 0u);
+}
+
+TEST(ContactModel, RestoreRejectsAHistoryOfAnotherModel) {
+  const Mesh mesh = hand_pair();
+  ContactModel contact(mesh, 0.01, ContactParams{});
+  Blob blob;
+  contact.save(blob);
+  ContactParams other;
+  other.points_per_edge = 4;
+  ContactModel different(mesh, 0.01, other);
+  EXPECT_THROW(different.restore(blob), Error);
+}
+
+TEST(ContactModel, SkinRebuildsOnlyAfterHalfTheSkin) {
+  const Mesh mesh = hand_pair();
+  ContactParams p;
+  p.skin = 0.2;
+  ContactModel contact(mesh, 0.01, p);
+  EXPECT_EQ(contact.skin(), 0.2);
+  Arrays a(mesh);
+  contact.evaluate(a.view(), 1e-3);
+  EXPECT_EQ(contact.rebuilds(), 1u);
+  a.x[0] += 0.099;
+  contact.evaluate(a.view(), 1e-3);
+  EXPECT_EQ(contact.rebuilds(), 1u);
+  a.x[0] += 0.002;
+  contact.evaluate(a.view(), 1e-3);
+  EXPECT_EQ(contact.rebuilds(), 2u);
+  // The automatic skin: 0.1 x the mean boundary-edge length.
+  ContactModel automatic(mesh, 0.01, ContactParams{});
+  double length = 0.0;
+  for (const BoundaryEdge& e : mesh.boundary_edges) length += norm(mesh.reference(e.b) - mesh.reference(e.a));
+  EXPECT_NEAR(automatic.skin(), 0.1 * length / 6.0, 1e-15);
+}
+
+// The paper's grain (PHYSICS.md section 0): a boundary node of about 3e-8 kg on springs of about
+// 2 E_p t gives a contact limit of about 1.3e-7 s, below the element limit.
+TEST(ContactTimeStep, PaperGrainIsLimitedByContact) {
+  Model model;
+  model.materials.push_back(contact_test::elastic("grain", 1150.0, 0.4e9, 0.4));
+  model.mesh.add_body("small", BodyKind::grain, 0, grain_12gon(1.2e-3));
+  model.mesh.add_body("large", BodyKind::grain, 0, grain_12gon(1.6e-3), {2e-3, 0.0});
+  model.prepare();
+  const StableStep c = contact_stable_time_step(model, ContactParams{});
+  const StableStep e = element_stable_time_step(model);
+  std::printf("contact dt = %.4g s (%s); element dt = %.4g s; PHYSICS.md section 0: about 1.3e-7 s\n", c.dt,
+              c.limited_by.c_str(), e.dt);
+  EXPECT_GT(c.dt, 1.0e-7);
+  EXPECT_LT(c.dt, 1.6e-7);
+  EXPECT_LT(c.dt, e.dt);
+  EXPECT_NE(c.limited_by.find("small"), std::string::npos);
+  // By hand for one edge: the limit scales as 1/sqrt(E_p).
+  ContactParams stiff;
+  stiff.penalty = 16e9;
+  EXPECT_NEAR(contact_stable_time_step(model, stiff).dt, 0.5 * c.dt, 1e-12 * c.dt);
+}
+
+}  // namespace

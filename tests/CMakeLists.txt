@@ -17,3 +17,13 @@ endfunction()
 gouge_test_suite(unit)
 gouge_test_suite(verification)
 gouge_test_suite(e2e)
+
+# The Python tests (python/tests, pytest under GOUGE_PYTHON): analysis outputs against numpy/scipy
+# and gouge-figures. Any non-zero pytest status fails the test, exit code 5 ("no tests collected")
+# included. The gouge-figures launcher is also placed next to the gouge program.
+add_test(NAME python_tests
+         COMMAND ${CMAKE_COMMAND} -E env GOUGE_BINARY=$<TARGET_FILE:gouge> PYTHONPATH=${PROJECT_SOURCE_DIR}/python
+                 MPLBACKEND=Agg ${GOUGE_PYTHON} -m pytest -q -p no:cacheprovider ${PROJECT_SOURCE_DIR}/python/tests)
+set_tests_properties(python_tests PROPERTIES LABELS python)
+set(GOUGE_PYTHON_DIR ${PROJECT_SOURCE_DIR}/python)
+configure_file(${PROJECT_SOURCE_DIR}/python/gouge-figures ${CMAKE_BINARY_DIR}/gouge-figures @ONLY)

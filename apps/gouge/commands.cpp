@@ -4,6 +4,7 @@
 
 #include <fmt/format.h>
 #include <chrono>
+#include <csignal>
 #include <filesystem>
 #include <fstream>
 
@@ -11,8 +12,10 @@
 #include "gouge/core/log.hpp"
 #include "gouge/core/version.hpp"
 #include "gouge/io/case_config.hpp"
+#include "gouge/io/checkpoint.hpp"
 #include "gouge/io/config.hpp"
 #include "gouge/io/hdf5_file.hpp"
+#include "gouge/io/snapshot.hpp"
 #include "gouge/solver/time_step.hpp"
 #include "progress.hpp"
 
@@ -74,6 +77,7 @@ int command_info(const RunOptions& o) {
   Config config = load_config(o);
   std::unique_ptr<Case> c = build_case(config);
   print_summary(*c);
+  for (const std::string& line : c->info_lines()) fmt::print("{}\n", line);
   // Estimated run time from a short timing on a scratch state.
   State state = State::at_rest(c->model);
   Stepper stepper(c->model, state, c->dt);
@@ -129,56 +133,114 @@ void write_summary_json(const fs::path& path, const Case& c, const std::vector<C
 
 }  // namespace
 
+namespace {
+
+volatile std::sig_atomic_t stop_requested = 0;
+extern "C" void on_stop_signal(int) {
+  stop_requested = 1;
+}
+
+struct SignalGuard {
+  SignalGuard() {
+    std::signal(SIGINT, on_stop_signal);
+    std::signal(SIGTERM, on_stop_signal);
+  }
+  ~SignalGuard() {
+    std::signal(SIGINT, SIG_DFL);
+    std::signal(SIGTERM, SIG_DFL);
+  }
+};
+
+void write_text(const fs::path& path, const std::string& text) {
+  std::ofstream f(path);
+  f << text;
+  if (!f) fail("cannot write '{}'", path.string());
+}
+
+}  // namespace
+
 int command_run(const RunOptions& o) {
   set_threads(o.threads);
-  Config config = load_config(o);
-  const fs::path dir(o.output_dir);
-  if (fs::exists(dir) && !fs::is_empty(dir) && !o.overwrite) {
+  const bool resume = !o.resume_dir.empty();
+  const fs::path dir(resume ? o.resume_dir : o.output_dir);
+  Config config = resume ? Config::from_file((dir / "config.toml").string()) : load_config(o);
+  if (resume && !o.overrides.empty())
+    fail("--resume continues a run as configured: --set is not allowed with it");
+  if (!resume && fs::exists(dir) && !fs::is_empty(dir) && !o.overwrite) {
     fail("run directory '{}' exists and is not empty: choose a new directory or pass --overwrite",
          dir.string());
   }
   std::unique_ptr<Case> c = build_case(config);
-  if (o.overwrite && fs::exists(dir)) {
-    if (!fs::exists(dir / "config.toml") && !fs::is_empty(dir)) {
-      fail("--overwrite: '{}' does not look like a gouge run directory (no config.toml); not removing it",
-           dir.string());
+  if (!resume) {
+    if (o.overwrite && fs::exists(dir)) {
+      if (!fs::exists(dir / "config.toml") && !fs::is_empty(dir)) {
+        fail("--overwrite: '{}' does not look like a gouge run directory (no config.toml); not removing it",
+             dir.string());
+      }
+      fs::remove_all(dir);
     }
-    fs::remove_all(dir);
+    fs::create_directories(dir);
+    write_text(dir / "config.toml", fmt::format("# resolved configuration written by gouge {} from {}\n{}",
+                                                version_string, o.config_path, config.resolved_toml()));
   }
-  fs::create_directories(dir);
-  if (!log_to_file((dir / "log.txt").string())) fail("cannot write '{}'", (dir / "log.txt").string());
-  {
-    std::ofstream cfg(dir / "config.toml");
-    cfg << "# resolved configuration written by gouge " << version_string << " from " << o.config_path
-        << "\n";
-    cfg << config.resolved_toml();
-    if (!cfg) fail("cannot write '{}'", (dir / "config.toml").string());
-  }
+  if (!log_to_file((dir / "log.txt").string(), resume)) fail("cannot write '{}'", (dir / "log.txt").string());
   Model& model = c->model;
   const StableStep st = element_stable_time_step(model);
-  logger()->info("gouge {} running case '{}': {}", version_string, c->name(), c->description());
+  logger()->info("gouge {} {} case '{}': {}", version_string, resume ? "resuming" : "running", c->name(),
+                 c->description());
   logger()->info(
-      "{} nodes, {} 3-node and {} 6-node elements; dt = {:.4g} s ({:.3f} of the stable {:.4g} s); {} steps; "
-      "{} threads",
-      model.mesh.node_count(), model.mesh.tri3.size(), model.mesh.tri6.size(), c->dt, c->dt / st.dt, st.dt,
-      c->total_steps, omp_get_max_threads());
+      "{} nodes, {} 3-node and {} 6-node elements; dt = {:.4g} s (element limit {:.4g} s); {} threads",
+      model.mesh.node_count(), model.mesh.tri3.size(), model.mesh.tri6.size(), c->dt, st.dt,
+      omp_get_max_threads());
+  for (const std::string& line : c->info_lines()) logger()->info("{}", line);
 
   State state = State::at_rest(model);
   Stepper stepper(model, state, c->dt);
+  const std::string hash = model_hash(model);
+  const fs::path checkpoint_path = dir / "checkpoint.h5";
+  const fs::path series_path = dir / "timeseries.h5";
+  std::uint64_t rows = 0, snapshots = 0;
+  if (resume) {
+    Checkpoint cp = read_checkpoint(checkpoint_path.string());
+    if (cp.model_hash != hash) {
+      fail("checkpoint '{}' belongs to another model (hash {} != {}): the configuration or gouge changed",
+           checkpoint_path.string(), cp.model_hash, hash);
+    }
+    state = std::move(cp.state);
+    stepper.restore(cp.stepper);
+    c->restore(cp.case_state);
+    rows = cp.rows;
+    snapshots = cp.snapshots;
+    logger()->info("resumed from step {} (t = {:.6g} s, {} records)", state.step, state.time, rows);
+  }
   c->start(stepper, state);
 
-  TimeSeriesWriter ts = TimeSeriesWriter::create((dir / "timeseries.h5").string());
-  {
+  TimeSeriesWriter ts = resume ? TimeSeriesWriter::resume(series_path.string(), rows)
+                               : TimeSeriesWriter::create(series_path.string());
+  if (!resume) {
     H5File& file = ts.file();
-    file.set_string_attribute("gouge_version", version_string);
-    file.set_int_attribute("file_format_version", file_format_version);
     file.set_string_attribute("case", c->name());
     file.set_string_attribute("config", config.resolved_toml());
     file.set_double_attribute("dt", c->dt);
     file.set_int_attribute("record_every", static_cast<std::int64_t>(c->record_every));
     file.set_double_attribute("thickness", model.thickness);
+    file.set_string_attribute("model_hash", hash);
+    for (const auto& [name, value] : c->file_attributes()) file.set_double_attribute(name, value);
   }
-  ts.add_int("step", "", "time step index");
+  const std::vector<std::string> phases = c->phase_names();
+  auto phase_code = [&](const std::string& name) {
+    for (std::size_t i = 0; i < phases.size(); ++i) {
+      if (phases[i] == name) return static_cast<std::int64_t>(i);
+    }
+    return static_cast<std::int64_t>(-1);
+  };
+  const auto step_col = ts.add_int("step", "", "time step index");
+  const auto phase_col = ts.add_int("phase", "", "phase code: index into the attribute phase_names");
+  {
+    std::string csv;
+    for (const std::string& ph : phases) csv += (csv.empty() ? "" : ",") + ph;
+    ts.set_column_attribute(phase_col, "phase_names", csv);
+  }
   for (const auto& [name, unit] : standard_scalars) ts.add_scalar(name, unit, "");
   const std::vector<SeriesSpec> extra = c->extra_series();
   for (const SeriesSpec& s : extra) {
@@ -189,9 +251,12 @@ int command_run(const RunOptions& o) {
     }
   }
   std::vector<std::vector<double>> values(extra.size());
+  SnapshotWriter snaps(dir.string());
+  if (resume) snaps.resume(state.time);
 
   auto record = [&](const EnergySample& e) {
-    ts.set_int("step", static_cast<std::int64_t>(e.step));
+    ts.set_int(step_col, static_cast<std::int64_t>(e.step));
+    ts.set_int(phase_col, phase_code(c->phase(state)));
     ts.set_scalar("time", e.time);
     ts.set_scalar("kinetic_energy", e.kinetic);
     ts.set_scalar("strain_energy", e.strain);
@@ -211,36 +276,76 @@ int command_run(const RunOptions& o) {
       }
     }
     ts.commit_row();
-    ts.flush();
+  };
+  auto checkpoint = [&]() {
+    Checkpoint cp;
+    cp.state = state;
+    stepper.save(cp.stepper);
+    c->save(cp.case_state);
+    cp.rows = ts.rows();
+    cp.snapshots = snaps.count();
+    cp.model_hash = hash;
+    write_checkpoint(checkpoint_path.string(), cp);
+  };
+  auto snapshot = [&](const std::string& label) {
+    const std::string path = snaps.write(model, state, label);
+    logger()->info("snapshot '{}' at t = {:.6g} s: {}", label, state.time, path);
   };
 
+  SignalGuard signals;
   Progress progress(c->total_steps, c->dt);
   double max_total = 0.0;
+  std::string last_phase = c->phase(state);
+  if (!resume && c->snapshot_every > 0) snapshot("initial");
+  (void)snapshots;
   try {
-    for (std::uint64_t i = 0; i < c->total_steps; ++i) {
+    while (!c->finished(state)) {
       c->before_step(stepper, state);
+      const std::string ph = c->phase(state);
+      if (ph != last_phase) {
+        if (c->snapshot_every > 0) snapshot("end of " + last_phase);
+        last_phase = ph;
+      }
+      if (c->finished(state)) break;
       const bool sample = state.step % c->record_every == 0;
       stepper.step(sample);
       if (sample) {
         record(stepper.last_sample());
         max_total = std::max(max_total, std::abs(stepper.last_sample().total()));
+        stepper.check_health();
+      } else if (state.step % 1000 == 0) {
+        stepper.check_health();
       }
-      if (state.step % 1000 == 0 || sample) stepper.check_health();
-      progress.update(state.step, state.time, c->phase(state));
+      if (c->snapshot_every > 0 && state.step % c->snapshot_every == 0)
+        snapshot(fmt::format("step {}", state.step));
+      if (c->checkpoint_every > 0 && state.step % c->checkpoint_every == 0) checkpoint();
+      progress.update(state.step, state.time, ph);
+      if (stop_requested) {
+        checkpoint();
+        progress.finish(state.step, state.time);
+        logger()->warn(
+            "interrupted at step {} (t = {:.6g} s): checkpoint written; continue with: gouge run --resume {}",
+            state.step, state.time, dir.string());
+        close_log_files();
+        return 130;
+      }
     }
   } catch (const Error& e) {
     ts.flush();
     logger()->error("{}", e.what());
-    logger()->error("the records up to step {} are in {}", state.step, (dir / "timeseries.h5").string());
+    logger()->error("the records up to step {} are in {}", state.step, series_path.string());
     close_log_files();
     throw;
   }
   progress.finish(state.step, state.time);
+  if (c->snapshot_every > 0) snapshot("final");
+  if (c->checkpoint_every > 0) checkpoint();
   const EnergySample& last = stepper.last_sample();
   logger()->info(
-      "energy: kinetic {:.6e} J, strain {:.6e} J, work in {:.6e} J, dissipated {:.6e} J, balance residual "
-      "{:.3e} J ({:.2e} of the largest total energy)",
-      last.kinetic, last.strain, last.ledger.external_work + last.ledger.constraint_work,
+      "energy: kinetic {:.6e} J, strain {:.6e} J, contact {:.6e} J, work in {:.6e} J, dissipated {:.6e} J, "
+      "balance residual {:.3e} J ({:.2e} of the largest total energy)",
+      last.kinetic, last.strain, last.contact_potential,
+      last.ledger.external_work + last.ledger.constraint_work,
       last.ledger.damping_dissipation + last.ledger.viscous_dissipation + last.ledger.contact_dissipation,
       last.balance_residual, max_total > 0.0 ? last.balance_residual / max_total : 0.0);
   const std::vector<CheckResult> checks = c->finish(state);
@@ -255,8 +360,8 @@ int command_run(const RunOptions& o) {
     ok = ok && r.passed();
   }
   write_summary_json(dir / "summary.json", *c, checks, progress.elapsed_s(), state.step);
-  logger()->info("results: {}/timeseries.h5 (time series), {}/summary.json, {}/config.toml, {}/log.txt",
-                 dir.string(), dir.string(), dir.string(), dir.string());
+  logger()->info("results in {}/: timeseries.h5 (time series), summary.json, config.toml, log.txt{}",
+                 dir.string(), c->snapshot_every > 0 ? ", fields.pvd (snapshots for ParaView)" : "");
   close_log_files();
   return ok ? 0 : 3;
 }

@@ -12,6 +12,7 @@ struct RunOptions {
   std::vector<std::string> overrides;  // --set key=value
   int threads = 0;                     // 0: OpenMP default
   bool overwrite = false;              // replace an existing run directory
+  std::string resume_dir;              // continue the run in this directory from its checkpoint
 };
 
 int command_info(const RunOptions& options);

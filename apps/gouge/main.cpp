@@ -56,7 +56,13 @@ int main(int argc, char** argv) {
   try {
     gouge::set_log_level(log_level);
     if (*info) return gouge::command_info(info_opts);
-    if (*run) return gouge::command_run(run_opts);
+    if (*run) {
+      if (run_opts.resume_dir.empty() && run_opts.config_path.empty()) {
+        std::fprintf(stderr, "gouge run: give CONFIG -o DIR, or --resume DIR\n");
+        return 1;
+      }
+      return gouge::command_run(run_opts);
+    }
     if (*analyze) {
       if (*analyze_from_opt) analyze_opts.from = analyze_from;
       return gouge::command_analyze(analyze_opts);

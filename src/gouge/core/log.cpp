@@ -21,9 +21,9 @@ std::shared_ptr<spdlog::logger> logger() {
   return instance;
 }
 
-bool log_to_file(const std::string& path) {
+bool log_to_file(const std::string& path, bool append) {
   try {
-    auto sink = std::make_shared<spdlog::sinks::basic_file_sink_mt>(path, true);
+    auto sink = std::make_shared<spdlog::sinks::basic_file_sink_mt>(path, !append);
     sink->set_pattern("%Y-%m-%d %H:%M:%S.%e [%l] %v");
     logger()->sinks().push_back(sink);
     return true;

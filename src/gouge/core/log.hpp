@@ -11,8 +11,9 @@ namespace gouge {
 
 // The process-wide logger "gouge" (created on first use, stderr, pattern "[level] message").
 std::shared_ptr<spdlog::logger> logger();
-// Adds a file sink writing to `path` (truncated). Returns false if the file cannot be opened.
-bool log_to_file(const std::string& path);
+// Adds a file sink writing to `path` (truncated, or appended to when `append`). Returns false if
+// the file cannot be opened.
+bool log_to_file(const std::string& path, bool append = false);
 // Removes every file sink (used when a run ends).
 void close_log_files();
 // Sets the level from a name: trace, debug, info, warn, error, off.

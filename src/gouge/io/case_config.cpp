@@ -1,6 +1,7 @@
 #include "gouge/io/case_config.hpp"
 
 #include "gouge/core/error.hpp"
+#include "gouge/scenario/fault_gouge_case.hpp"
 #include "gouge/scenario/wave_bar.hpp"
 
 namespace gouge {
@@ -52,19 +53,112 @@ WaveBarParams read_wave_bar(Config& config) {
   return p;
 }
 
+std::uint64_t read_steps(Config& c, const char* key, std::int64_t fallback, std::int64_t lo) {
+  return static_cast<std::uint64_t>(
+      c.get_int(key, fallback, Range::at_least(static_cast<double>(lo)), "steps"));
+}
+
+FaultGougeParams read_fault_gouge(Config& config) {
+  FaultGougeParams p;
+  FaultGougeGeometry& g = p.geometry;
+  Config m = config.sub("model");
+  p.preset = m.get_string("name", p.preset);
+  g.rows = static_cast<int>(m.get_int("rows", g.rows, Range::between(1, 1000)));
+  g.columns = static_cast<int>(m.get_int("columns", g.columns, Range::between(2, 100000)));
+  g.grid = m.get_double("grid", g.grid, Range::positive(), "m");
+  g.small_diameter = m.get_double("small_diameter", g.small_diameter, Range::positive(), "m");
+  g.large_diameter = m.get_double("large_diameter", g.large_diameter, Range::positive(), "m");
+  g.seed =
+      static_cast<std::uint64_t>(m.get_int("seed", static_cast<std::int64_t>(g.seed), Range::at_least(0)));
+  g.plate_width = m.get_double("plate_width", g.plate_width, Range::positive(), "m");
+  g.plate_height = m.get_double("plate_height", g.plate_height, Range::positive(), "m");
+  g.tooth_diameter = m.get_double("tooth_diameter", g.tooth_diameter, Range::positive(), "m");
+  g.tooth_gap = m.get_double("tooth_gap", g.tooth_gap, Range::positive(), "m");
+  g.clearance = m.get_double("clearance", g.clearance, Range::non_negative(), "m");
+  g.foam_width = m.get_double("foam_width", g.foam_width, Range::positive(), "m");
+  g.foam_element = m.get_double("foam_element", g.foam_element, Range::positive(), "m");
+  g.bar_height = m.get_double("bar_height", g.bar_height, Range::positive(), "m");
+  g.bar_element = m.get_double("bar_element", g.bar_element, Range::positive(), "m");
+  g.sensors_per_row =
+      static_cast<int>(m.get_int("sensors_per_row", g.sensors_per_row, Range::between(1, 100000)));
+  g.face_element = m.get_double("face_element", g.face_element, Range::positive(), "m");
+  g.far_element = m.get_double("far_element", g.far_element, Range::positive(), "m");
+  g.refine_distance = m.get_double("refine_distance", g.refine_distance, Range::positive(), "m");
+  g.thickness = m.get_double("thickness", g.thickness, Range::positive(), "m");
+
+  const FaultGougeMaterials paper = FaultGougeMaterials::paper();
+  p.materials.grain = read_material(config, "grain", paper.grain);
+  p.materials.plate = read_material(config, "plate", paper.plate);
+  p.materials.foam = read_material(config, "foam", paper.foam);
+  p.materials.bar = read_material(config, "bar", paper.bar);
+
+  Config ct = config.sub("contact");
+  p.contact.penalty = ct.get_double("penalty", p.contact.penalty, Range::positive(), "Pa");
+  p.contact.points_per_edge =
+      static_cast<int>(ct.get_int("points_per_edge", p.contact.points_per_edge, Range::between(1, 16)));
+  p.contact.skin = ct.get_double("skin", p.contact.skin, Range::non_negative(), "m");
+  Config fr = ct.sub("friction");
+  p.contact.set_friction_all(fr.get_double("default", 0.15, Range::between(0.0, 10.0)));
+  for (int a = 0; a < body_kind_count; ++a) {
+    for (int b = a; b < body_kind_count; ++b) {
+      const auto ka = static_cast<BodyKind>(a), kb = static_cast<BodyKind>(b);
+      const std::string key = ContactParams::friction_key(ka, kb);
+      if (fr.has(key)) p.contact.set_friction(ka, kb, fr.get_double(key, 0.15, Range::between(0.0, 10.0)));
+    }
+  }
+  p.contact.validate();
+
+  p.dt = config.get_double("time.dt", p.dt, Range::positive(), "s");
+
+  Config pr = config.sub("protocol");
+  ProtocolParams& q = p.protocol;
+  q.consolidation_velocity = pr.get_double("consolidation_velocity", q.consolidation_velocity,
+                                           Range::between(0.0, 10.0, Bound::open), "m/s");
+  q.consolidation_ramp_time =
+      pr.get_double("consolidation_ramp_time", q.consolidation_ramp_time, Range::non_negative(), "s");
+  q.consolidation_stress =
+      pr.get_double("consolidation_stress", q.consolidation_stress, Range::non_negative(), "Pa");
+  q.consolidation_damping =
+      pr.get_double("consolidation_damping", q.consolidation_damping, Range::non_negative(), "1/s");
+  q.max_consolidation_time =
+      pr.get_double("max_consolidation_time", q.max_consolidation_time, Range::positive(), "s");
+  q.normal_load = pr.get_double("normal_load", q.normal_load, Range::between(0.0, 1e8, Bound::open), "Pa");
+  q.load_ramp_time = pr.get_double("load_ramp_time", q.load_ramp_time, Range::non_negative(), "s");
+  q.relax_damping = pr.get_double("relax_damping", q.relax_damping, Range::non_negative(), "1/s");
+  q.relax_tolerance = pr.get_double("relax_tolerance", q.relax_tolerance, Range::positive());
+  q.relax_fraction = pr.get_double("relax_fraction", q.relax_fraction, Range::positive());
+  q.relax_window = read_steps(pr, "relax_window", static_cast<std::int64_t>(q.relax_window), 1);
+  q.relax_max_time = pr.get_double("relax_max_time", q.relax_max_time, Range::positive(), "s");
+  q.shear_velocity =
+      pr.get_double("shear_velocity", q.shear_velocity, Range::between(0.0, 10.0, Bound::open), "m/s");
+  q.shear_damping = pr.get_double("shear_damping", q.shear_damping, Range::non_negative(), "1/s");
+  q.shear_duration = pr.get_double("shear_duration", q.shear_duration, Range::non_negative(), "s");
+
+  Config out = config.sub("output");
+  p.record_every = read_steps(out, "record_every", static_cast<std::int64_t>(p.record_every), 1);
+  p.snapshot_every = read_steps(out, "snapshot_every", 0, 0);
+  p.checkpoint_every = read_steps(out, "checkpoint_every", 0, 0);
+  return p;
+}
+
 }  // namespace
 
 const char* known_presets() {
-  return "wave_bar";
+  return "wave_bar, fault_gouge";
 }
 
 std::unique_ptr<Case> build_case(Config& config) {
-  const std::string preset = config.require_string("model.preset", {"wave_bar"});
+  const std::string preset = config.require_string("model.preset", {"wave_bar", "fault_gouge"});
   // Read every key first so that a bad configuration is refused before any meshing.
   if (preset == "wave_bar") {
     const WaveBarParams p = read_wave_bar(config);
     config.check_no_unknown_keys();
     return make_wave_bar(p);
+  }
+  if (preset == "fault_gouge") {
+    const FaultGougeParams p = read_fault_gouge(config);
+    config.check_no_unknown_keys();
+    return make_fault_gouge(p);
   }
   fail("model.preset = '{}': unknown (known: {})", preset, known_presets());
 }

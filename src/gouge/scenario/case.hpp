@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "gouge/core/blob.hpp"
 #include "gouge/solver/model.hpp"
 #include "gouge/solver/state.hpp"
 #include "gouge/solver/stepper.hpp"
@@ -39,14 +40,31 @@ class Case {
   virtual std::string name() const = 0;
   // One-line description for logs and `gouge info`.
   virtual std::string description() const = 0;
+  // Case-specific lines for `gouge info` (e.g. the model beside the paper's counts).
+  virtual std::vector<std::string> info_lines() const { return {}; }
 
   Model model;
   double dt = 0.0;  // s
   std::uint64_t total_steps = 0;
   std::uint64_t record_every = 1;
 
-  // Called once before the first step (damping, initial velocities).
+  // Steps between snapshots and checkpoints (0: none); set by the case's configuration.
+  std::uint64_t snapshot_every = 0;
+  std::uint64_t checkpoint_every = 0;
+
+  // Called once before the first step (damping, initial velocities, force contributors), and
+  // again after a resume, once the restart state has been restored.
   virtual void start(Stepper& /*stepper*/, State& /*state*/) {}
+  // True when the run is complete. Default: after total_steps steps (total_steps is then also the
+  // progress estimate).
+  virtual bool finished(const State& state) const { return state.step >= total_steps; }
+  // Scalars stored as attributes of every file the run writes (e.g. normal_load).
+  virtual std::vector<std::pair<std::string, double>> file_attributes() const { return {}; }
+  // Names of the phases; the phase dataset stores the index of phase(state) in this list.
+  virtual std::vector<std::string> phase_names() const { return {"run"}; }
+  // The case's own restart state (protocol phase, contact history, ...), exactly.
+  virtual void save(Blob& /*blob*/) const {}
+  virtual void restore(const Blob& /*blob*/) {}
   // Called before every step (time-dependent boundary conditions).
   virtual void before_step(Stepper& /*stepper*/, const State& /*state*/) {}
   // Name of the current phase for the progress line and the phase dataset.

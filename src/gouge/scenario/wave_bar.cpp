@@ -74,6 +74,7 @@ class WaveBar final : public Case {
     stepper.set_velocity("drive", v, 0.0);
   }
 
+  std::vector<std::string> phase_names() const override { return {"pulse", "propagate"}; }
   std::string phase(const State& state) const override {
     return state.time < pulse_duration_ ? "pulse" : "propagate";
   }

@@ -61,6 +61,8 @@ Stepper::Stepper(const Model& model, State& state, double dt) : model_(model), s
     }
     groups_.push_back(gs);
   }
+  node_kind_.resize(n);
+  for (Index i = 0; i < n; ++i) node_kind_[i] = static_cast<std::uint8_t>(model.mesh.bodies[model.mesh.node_body[i]].kind);
   load_factor_nodal_.assign(model.nodal_forces.size(), 1.0);
   load_factor_edge_.assign(model.edge_loads.size(), 1.0);
 }
@@ -98,6 +100,13 @@ void Stepper::set_group_axis(const std::string& name, int axis, std::optional<do
   group(name).locked[axis] = velocity;
 }
 
+Vec2 Stepper::group_load(const std::string& name) const {
+  for (std::size_t i = 0; i < model_.rigid_groups.size(); ++i) {
+    if (model_.rigid_groups[i].name == name) return groups_[i].load;
+  }
+  fail("stepper: no rigid group named '{}'", name);
+}
+
 Vec2 Stepper::group_velocity(const std::string& name) const {
   for (std::size_t i = 0; i < model_.rigid_groups.size(); ++i) {
     if (model_.rigid_groups[i].name == name) return groups_[i].velocity;
@@ -113,12 +122,14 @@ void Stepper::advance_rigid_groups(const double* fex, const double* fey) {
   for (std::size_t i = 0; i < model_.rigid_groups.size(); ++i) {
     const RigidGroup& g = model_.rigid_groups[i];
     GroupState& gs = groups_[i];
-    Vec2 f = gs.force;
+    Vec2 load;
     for (Index v : g.nodes) {
       const double m = model_.mass[v];
-      f.x += fx_[v] + m * model_.gravity.x + (fex ? fex[v] : 0.0);
-      f.y += fy_[v] + m * model_.gravity.y + (fey ? fey[v] : 0.0);
+      load.x += fx_[v] + m * model_.gravity.x + (fex ? fex[v] : 0.0);
+      load.y += fy_[v] + m * model_.gravity.y + (fey ? fey[v] : 0.0);
     }
+    gs.load = load;
+    const Vec2 f = load + gs.force;
     if (g.move_x)
       gs.velocity.x = gs.locked[0] ? *gs.locked[0] : (c1 * gs.velocity.x + dt_ * f.x / gs.mass) * c2;
     if (g.move_y)
@@ -153,11 +164,19 @@ Vec2 Stepper::reaction(const std::string& name) const {
     for (Index v : c.nodes) r += Vec2{rx_[v], ry_[v]};
     return r;
   }
-  fail("stepper: no velocity constraint named '{}'", name);
+  for (const RigidGroup& g : model_.rigid_groups) {
+    if (g.name != name) continue;
+    Vec2 r;
+    for (Index v : g.nodes) r += Vec2{rx_[v], ry_[v]};
+    return r;
+  }
+  fail("stepper: no velocity constraint or rigid group named '{}'", name);
 }
 
+// Velocities v^{n-1/2} with positions x^n: the viscous rates are taken at x^{n-1/2} (NodeView).
 NodeView Stepper::view() {
-  return {state_.x.data(), state_.y.data(), state_.vx.data(), state_.vy.data(), fx_.data(), fy_.data()};
+  return {state_.x.data(), state_.y.data(), state_.vx.data(), state_.vy.data(),
+          fx_.data(),      fy_.data(),      0.5 * dt_};
 }
 
 void Stepper::apply_loads(double* fx, double* fy) {
@@ -233,6 +252,10 @@ void Stepper::step(bool sample) {
   if (!groups_.empty())
     advance_rigid_groups(loads ? fx_ext_.data() : nullptr, loads ? fy_ext_.data() : nullptr);
 
+  if (sample) {
+    vx_old_ = state_.vx;
+    vy_old_ = state_.vy;
+  }
   const double dt = dt_, alpha = alpha_;
   const double c1 = 1.0 - 0.5 * alpha * dt, c2 = 1.0 / (1.0 + 0.5 * alpha * dt);
   const double gx = model_.gravity.x, gy = model_.gravity.y;
@@ -295,6 +318,10 @@ void Stepper::step(bool sample) {
     s.kinetic = kinetic;
     s.strain = strain;
     s.contact_potential = contact_potential;
+    for (Index i = 0; i < n; ++i) {
+      const double bx = 0.5 * (vx_old_[i] + vx[i]), by = 0.5 * (vy_old_[i] + vy[i]);
+      s.kinetic_by_kind[node_kind_[i]] += 0.5 * mass[i] * (bx * bx + by * by);
+    }
     s.ledger.external_work = led.external_work + 0.5 * inc.external_work;
     s.ledger.constraint_work = led.constraint_work + 0.5 * inc.constraint_work;
     s.ledger.damping_dissipation = led.damping_dissipation + 0.5 * inc.damping_dissipation;
@@ -317,6 +344,63 @@ void Stepper::step(bool sample) {
   state_.step += 1;
   state_.time += dt;
   for (ForceContributor* c : contributors_) c->after_update(state_);
+}
+
+void Stepper::save(Blob& b) const {
+  b.doubles["stepper_alpha"] = {alpha_};
+  b.doubles["stepper_dt"] = {dt_};
+  b.doubles["stepper_vx_set"] = vx_set_;
+  b.doubles["stepper_vy_set"] = vy_set_;
+  b.doubles["stepper_rx"] = rx_;
+  b.doubles["stepper_ry"] = ry_;
+  b.doubles["stepper_load_factor_nodal"] = load_factor_nodal_;
+  b.doubles["stepper_load_factor_edge"] = load_factor_edge_;
+  b.doubles["stepper_initial_total"] = {initial_total_};
+  b.ints["stepper_have_initial"] = {have_initial_ ? 1 : 0};
+  std::vector<double> g;
+  std::vector<std::int64_t> locks;
+  for (const GroupState& s : groups_) {
+    g.insert(g.end(), {s.force.x, s.force.y, s.velocity.x, s.velocity.y, s.load.x, s.load.y,
+                       s.locked[0].value_or(0.0), s.locked[1].value_or(0.0)});
+    locks.push_back(s.locked[0].has_value() ? 1 : 0);
+    locks.push_back(s.locked[1].has_value() ? 1 : 0);
+  }
+  b.doubles["stepper_groups"] = g;
+  b.ints["stepper_group_locks"] = locks;
+}
+
+void Stepper::restore(const Blob& b) {
+  auto copy = [&](const char* name, std::vector<double>& to) {
+    const auto& from = b.get_doubles(name);
+    if (from.size() != to.size()) fail("checkpoint: '{}' has {} values, the model needs {}", name, from.size(), to.size());
+    to = from;
+  };
+  if (b.get_double("stepper_dt") != dt_) {
+    fail("checkpoint: written with dt = {} s, the run has dt = {} s", b.get_double("stepper_dt"), dt_);
+  }
+  alpha_ = b.get_double("stepper_alpha");
+  copy("stepper_vx_set", vx_set_);
+  copy("stepper_vy_set", vy_set_);
+  copy("stepper_rx", rx_);
+  copy("stepper_ry", ry_);
+  copy("stepper_load_factor_nodal", load_factor_nodal_);
+  copy("stepper_load_factor_edge", load_factor_edge_);
+  initial_total_ = b.get_double("stepper_initial_total");
+  have_initial_ = b.get_int("stepper_have_initial") != 0;
+  const auto& g = b.get_doubles("stepper_groups");
+  const auto& locks = b.get_ints("stepper_group_locks");
+  if (g.size() != 8 * groups_.size() || locks.size() != 2 * groups_.size()) {
+    fail("checkpoint: rigid groups do not match the model");
+  }
+  for (std::size_t i = 0; i < groups_.size(); ++i) {
+    GroupState& s = groups_[i];
+    const double* v = g.data() + 8 * i;
+    s.force = {v[0], v[1]};
+    s.velocity = {v[2], v[3]};
+    s.load = {v[4], v[5]};
+    s.locked[0] = locks[2 * i] ? std::optional<double>(v[6]) : std::nullopt;
+    s.locked[1] = locks[2 * i + 1] ? std::optional<double>(v[7]) : std::nullopt;
+  }
 }
 
 void Stepper::check_health() const {

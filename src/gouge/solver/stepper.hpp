@@ -6,11 +6,13 @@
 // kinetic (from vbar) + strain energy - work + dissipation stays constant to O(dt^2).
 #pragma once
 
+#include <array>
 #include <cstdint>
 #include <optional>
 #include <string>
 #include <vector>
 
+#include "gouge/core/blob.hpp"
 #include "gouge/element/node_view.hpp"
 #include "gouge/solver/force_contributor.hpp"
 #include "gouge/solver/model.hpp"
@@ -26,6 +28,7 @@ struct EnergySample {
   double kinetic = 0.0;
   double strain = 0.0;
   double contact_potential = 0.0;
+  std::array<double, body_kind_count> kinetic_by_kind{};  // J, indexed by BodyKind
   EnergyLedger ledger;
   double balance_residual = 0.0;
   double total() const { return kinetic + strain + contact_potential; }
@@ -48,6 +51,9 @@ class Stepper {
   void set_group_axis(const std::string& name, int axis, std::optional<double> velocity);
   // Sets the applied force (N) of rigid group `name`.
   void set_group_force(const std::string& name, Vec2 force);
+  // Sum of the forces on the nodes of rigid group `name` in the last step, excluding its applied
+  // force (N): what the bodies attached to the group exert on it (for a bar: the plate's push).
+  Vec2 group_load(const std::string& name) const;
   // Velocity of rigid group `name` after the last step (m/s).
   Vec2 group_velocity(const std::string& name) const;
   // Scales a load named `name` (edge load pressure/traction or nodal force) by `factor` relative to
@@ -67,8 +73,15 @@ class Stepper {
   // Forces of the last step (N) and, for constrained components, the reaction forces.
   const std::vector<double>& force_x() const { return fx_; }
   const std::vector<double>& force_y() const { return fy_; }
-  // Sum of the reaction forces at the nodes of constraint `name` in the last step (N).
+  // Sum of the reaction forces at the nodes of constraint or rigid group `name` in the last step
+  // (N): the force the constraint exerts on those nodes. For a rigid group moving under its forces
+  // it is the applied force plus the group's m*a balance (internal redistribution sums to zero).
   Vec2 reaction(const std::string& name) const;
+
+  // The stepper's restart state (damping, prescribed velocities, rigid-group motion, load factors,
+  // reactions of the last step, energy reference), exactly.
+  void save(Blob& blob) const;
+  void restore(const Blob& blob);
 
   double strain_energy() const;
   double kinetic_energy_half_step() const;  // from v^{n-1/2}
@@ -87,11 +100,14 @@ class Stepper {
   std::vector<std::uint8_t> fixed_;      // bit 0: x prescribed, bit 1: y prescribed
   std::vector<double> vx_set_, vy_set_;  // prescribed values
   std::vector<double> rx_, ry_;          // reactions of the last step at constrained nodes
+  std::vector<double> vx_old_, vy_old_;  // v^{n-1/2} on sample steps (kinetic energy by body kind)
+  std::vector<std::uint8_t> node_kind_;
   std::vector<double> load_factor_nodal_, load_factor_edge_;
   struct GroupState {
     double mass = 0.0;
     Vec2 force;                       // applied
     Vec2 velocity;                    // v^{n+1/2} after the last step
+    Vec2 load;                        // sum of the node forces in the last step, applied force excluded
     std::optional<double> locked[2];  // prescribed velocity per axis
   };
   GroupState& group(const std::string& name);

@@ -1,0 +1,238 @@
+#include "gouge/scenario/fault_gouge_case.hpp"
+
+#include <fmt/format.h>
+#include <cmath>
+
+#include "gouge/contact/contact_model.hpp"
+#include "gouge/core/error.hpp"
+#include "gouge/core/log.hpp"
+#include "gouge/solver/time_step.hpp"
+
+namespace gouge {
+
+double inertial_number(double v, double h, double d, double p, double rho) {
+  return (v / h) * d / std::sqrt(p / rho);
+}
+
+namespace {
+
+class FaultGougeCase final : public Case {
+ public:
+  explicit FaultGougeCase(const FaultGougeParams& p) : p_(p) {
+    FaultGougeModel fm = build_fault_gouge(p.geometry, p.materials);
+    model = std::move(fm.model);
+    fm.model = Model{};
+    meta_ = std::move(fm);
+    model.prepare();
+    contact_ = std::make_unique<ContactModel>(model.mesh, model.thickness, p.contact);
+
+    const StableStep el = element_stable_time_step(model);
+    const StableStep co = contact_stable_time_step(model, p.contact);
+    stable_ = el.dt < co.dt ? el : co;
+    if (!(p.dt > 0.0)) fail("time.dt = {} s: must be > 0", p.dt);
+    if (p.dt > stable_.dt) {
+      fail("time.dt = {:.4g} s: above the stable limit {:.4g} s set by {}", p.dt, stable_.dt,
+           stable_.limited_by);
+    }
+    if (p.dt > 0.8 * stable_.dt) {
+      logger()->warn("time.dt = {:.4g} s is {:.2f} of the stable limit {:.4g} s ({})", p.dt,
+                     p.dt / stable_.dt, stable_.dt, stable_.limited_by);
+    }
+    dt = p.dt;
+    record_every = p.record_every;
+    snapshot_every = p.snapshot_every;
+    checkpoint_every = p.checkpoint_every;
+    protocol_ = std::make_unique<FaultProtocol>(p.protocol, p.geometry.plate_width, p.geometry.thickness);
+    // Closing distance for the estimate: the initial clearance plus about 20% of the gouge thickness.
+    total_steps =
+        protocol_->estimated_steps(dt, 2.0 * p.geometry.clearance + 0.2 * p.geometry.rows * p.geometry.grid);
+  }
+
+  std::string name() const override { return p_.preset; }
+  std::string description() const override {
+    const FaultGougeGeometry& g = p_.geometry;
+    return fmt::format(
+        "sheared fault gouge: {} x {} grains ({} of {} mm, {} of {} mm) between {} x {} mm plates "
+        "with {} teeth each, P = {:.4g} Pa, V = {:.4g} m/s",
+        g.rows, g.columns, meta_.small_grains, g.small_diameter * 1e3, meta_.large_grains,
+        g.large_diameter * 1e3, g.plate_width * 1e3, g.plate_height * 1e3, meta_.teeth_per_plate,
+        p_.protocol.normal_load, p_.protocol.shear_velocity);
+  }
+
+  double model_height() const { return 2.0 * p_.geometry.plate_height + meta_.gap; }
+  double mean_diameter() const { return 0.5 * (p_.geometry.small_diameter + p_.geometry.large_diameter); }
+  double inertial() const {
+    return inertial_number(p_.protocol.shear_velocity, model_height(), mean_diameter(),
+                           p_.protocol.normal_load, p_.materials.grain.density);
+  }
+
+  std::vector<std::string> info_lines() const override {
+    std::vector<std::string> out;
+    const Mesh& mesh = model.mesh;
+    std::size_t grain_tri = 0, foam_tri = 0, plate_tri6 = 0;
+    for (const Body& b : mesh.bodies) {
+      if (b.kind == BodyKind::grain) grain_tri += b.tri3_end - b.tri3_begin;
+      if (b.kind == BodyKind::foam) foam_tri += b.tri3_end - b.tri3_begin;
+      if (b.kind == BodyKind::plate) plate_tri6 += b.tri6_end - b.tri6_begin;
+    }
+    out.push_back(fmt::format("{:<44} {:>12} {:>12}", "", "this model", "G18 paper"));
+    out.push_back(fmt::format("{:<44} {:>12} {:>12}", "grains", meta_.grain_count, 2817));
+    out.push_back(fmt::format("{:<44} {:>12} {:>12}", "3-node triangles (grains and foams)",
+                              grain_tri + foam_tri, 67800));
+    out.push_back(
+        fmt::format("{:<44} {:>12} {:>12}", "6-node composite triangles (plates)", plate_tri6, 12940));
+    out.push_back(fmt::format("{:<44} {:>12} {:>12}", "sensors per row", meta_.sensors_top.size(), 143));
+    out.push_back(fmt::format("contact triangles {}, stable time step {:.4g} s (limited by {})",
+                              contact_->triangles().size(), stable_.dt, stable_.limited_by));
+    out.push_back(fmt::format(
+        "teeth per plate {} (pitch {:.3g} mm), mean sensor spacing {:.4g} mm, gouge {:.4g} mm x "
+        "{:.4g} mm before consolidation",
+        meta_.teeth_per_plate, (p_.geometry.tooth_diameter + p_.geometry.tooth_gap) * 1e3,
+        meta_.sensor_spacing * 1e3, meta_.gouge_length * 1e3, p_.geometry.rows * p_.geometry.grid * 1e3));
+    out.push_back(
+        fmt::format("inertial number I = (V/H_m) d / sqrt(P/rho) = {:.3g} with V = {} m/s, H_m = {:.4g} m, "
+                    "d = {:.4g} m, P = {} Pa, rho = {} kg/m^3 (quasi-static below 1e-3)",
+                    inertial(), p_.protocol.shear_velocity, model_height(), mean_diameter(),
+                    p_.protocol.normal_load, p_.materials.grain.density));
+    return out;
+  }
+
+  void start(Stepper& stepper, State& /*state*/) override {
+    stepper.add_contributor(*contact_);
+    protocol_->apply(stepper);
+  }
+
+  void before_step(Stepper& stepper, const State& state) override { protocol_->before_step(stepper, state); }
+  bool finished(const State& /*state*/) const override { return protocol_->finished(); }
+  std::string phase(const State& /*state*/) const override { return phase_name(protocol_->phase()); }
+  std::vector<std::string> phase_names() const override {
+    return {"consolidate", "load", "relax", "shear", "done"};
+  }
+
+  std::vector<std::pair<std::string, double>> file_attributes() const override {
+    return {{"shear_velocity", p_.protocol.shear_velocity},
+            {"normal_load", p_.protocol.normal_load},
+            {"mean_grain_diameter", mean_diameter()},
+            {"model_height", model_height()},
+            {"grain_density", p_.materials.grain.density},
+            {"sensor_spacing", meta_.sensor_spacing},
+            {"sensors_per_row", static_cast<double>(meta_.sensors_top.size())},
+            {"gouge_length", meta_.gouge_length},
+            {"bar_length", p_.geometry.plate_width},
+            {"inertial_number", inertial()}};
+  }
+
+  std::vector<SeriesSpec> extra_series() const override {
+    const int n = static_cast<int>(meta_.sensors_top.size());
+    return {
+        {"phase_time", "s", "time since the current phase began (shear time in the shear phase)", 0},
+        {"friction_top", "1", "macroscopic friction of the top plate: -F_x/F_y of the grains' force on it",
+         0},
+        {"friction_bottom", "1",
+         "macroscopic friction of the bottom plate: -F_x/F_y of the grains' force on it", 0},
+        {"shear_force_top", "N", "x-force of the grains on the top plate", 0},
+        {"normal_force_top", "N", "y-force of the grains on the top plate", 0},
+        {"shear_force_bottom", "N", "x-force of the grains on the bottom plate", 0},
+        {"normal_force_bottom", "N", "y-force of the grains on the bottom plate", 0},
+        {"kinetic_energy_grain", "J", "kinetic energy of the grains", 0},
+        {"kinetic_energy_plate", "J", "kinetic energy of the plates", 0},
+        {"kinetic_energy_foam", "J", "kinetic energy of the foams", 0},
+        {"kinetic_energy_bar", "J", "kinetic energy of the bars", 0},
+        {"gouge_thickness", "m", "mean y of the top sensor row minus the mean y of the bottom row", 0},
+        {"normal_stress_top", "Pa", "normal stress on the top bar: -reaction_y / (bar length x thickness)",
+         0},
+        {"bottom_bar_load", "N", "y-force of the bottom plate on the bottom bar", 0},
+        {"top_bar_x", "m", "x displacement of the top bar", 0},
+        {"bottom_bar_y", "m", "y displacement of the bottom bar", 0},
+        {"contact_points", "", "active contact points", 0},
+        {"contact_rebuilds", "", "broad-phase rebuilds so far", 0},
+        {"sensor_top_x", "m", "x of the top-row sensors", n},
+        {"sensor_top_y", "m", "y of the top-row sensors", n},
+        {"sensor_bottom_x", "m", "x of the bottom-row sensors", n},
+        {"sensor_bottom_y", "m", "y of the bottom-row sensors", n},
+    };
+  }
+
+  void record_extra(const State& state, const Stepper& stepper,
+                    std::vector<std::vector<double>>& v) override {
+    const Vec2 top = contact_->force_on_body(meta_.top_plate, BodyKind::grain);
+    const Vec2 bottom = contact_->force_on_body(meta_.bottom_plate, BodyKind::grain);
+    const EnergySample& e = stepper.last_sample();
+    auto friction = [](Vec2 f) { return f.y != 0.0 ? -f.x / f.y : 0.0; };
+    double yt = 0.0, yb = 0.0;
+    for (Index i : meta_.sensors_top) yt += state.y[i];
+    for (Index i : meta_.sensors_bottom) yb += state.y[i];
+    yt /= static_cast<double>(meta_.sensors_top.size());
+    yb /= static_cast<double>(meta_.sensors_bottom.size());
+    const Index tb = model.mesh.bodies[meta_.top_bar].node_begin;
+    const Index bb = model.mesh.bodies[meta_.bottom_bar].node_begin;
+    std::size_t k = 0;
+    v[k++] = {state.time - protocol_->phase_start_time()};
+    v[k++] = {friction(top)};
+    v[k++] = {friction(bottom)};
+    v[k++] = {top.x};
+    v[k++] = {top.y};
+    v[k++] = {bottom.x};
+    v[k++] = {bottom.y};
+    v[k++] = {e.kinetic_by_kind[static_cast<int>(BodyKind::grain)]};
+    v[k++] = {e.kinetic_by_kind[static_cast<int>(BodyKind::plate)]};
+    v[k++] = {e.kinetic_by_kind[static_cast<int>(BodyKind::foam)]};
+    v[k++] = {e.kinetic_by_kind[static_cast<int>(BodyKind::bar)]};
+    v[k++] = {yt - yb};
+    v[k++] = {-stepper.reaction("top_bar").y / (p_.geometry.plate_width * p_.geometry.thickness)};
+    v[k++] = {stepper.group_load("bottom_bar").y};
+    v[k++] = {state.x[tb] - model.mesh.x0[tb]};
+    v[k++] = {state.y[bb] - model.mesh.y0[bb]};
+    v[k++] = {static_cast<double>(contact_->active_point_count())};
+    v[k++] = {static_cast<double>(contact_->rebuilds())};
+    auto fill = [&](const std::vector<Index>& nodes, const std::vector<double>& a) {
+      std::vector<double> out(nodes.size());
+      for (std::size_t i = 0; i < nodes.size(); ++i) out[i] = a[nodes[i]];
+      return out;
+    };
+    v[k++] = fill(meta_.sensors_top, state.x);
+    v[k++] = fill(meta_.sensors_top, state.y);
+    v[k++] = fill(meta_.sensors_bottom, state.x);
+    v[k++] = fill(meta_.sensors_bottom, state.y);
+  }
+
+  void save(Blob& blob) const override {
+    const FaultProtocol::Snapshot s = protocol_->snapshot();
+    blob.ints["protocol_phase"] = {s.phase};
+    blob.ints["protocol_window_step"] = {static_cast<std::int64_t>(s.window_step)};
+    blob.doubles["protocol"] = {s.phase_start, s.start_stress, s.ke_peak, s.ke_window, s.top_stress};
+    contact_->save(blob);
+  }
+
+  void restore(const Blob& blob) override {
+    FaultProtocol::Snapshot s;
+    s.phase = static_cast<int>(blob.get_int("protocol_phase"));
+    s.window_step = static_cast<std::uint64_t>(blob.get_int("protocol_window_step"));
+    const auto& d = blob.get_doubles("protocol");
+    if (d.size() != 5) fail("checkpoint: array 'protocol' has {} values, expected 5", d.size());
+    s.phase_start = d[0];
+    s.start_stress = d[1];
+    s.ke_peak = d[2];
+    s.ke_window = d[3];
+    s.top_stress = d[4];
+    protocol_->restore(s);
+    contact_->restore(blob);
+  }
+
+  const FaultGougeModel& meta() const { return meta_; }
+
+ private:
+  FaultGougeParams p_;
+  FaultGougeModel meta_;
+  std::unique_ptr<ContactModel> contact_;
+  std::unique_ptr<FaultProtocol> protocol_;
+  StableStep stable_;
+};
+
+}  // namespace
+
+std::unique_ptr<Case> make_fault_gouge(const FaultGougeParams& params) {
+  return std::make_unique<FaultGougeCase>(params);
+}
+
+}  // namespace gouge

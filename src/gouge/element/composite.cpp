@@ -49,9 +49,10 @@ namespace {
 struct SubKinematics {
   Vec2 p[3];
   Mat2 f;
-  double j;     // J_s
-  double area;  // current area a_s
-  Mat2 d;       // rate of deformation (viscous only)
+  double j;         // J_s
+  double area;      // current area a_s
+  Mat2 d;           // rate of deformation on the mid-step configuration (viscous only)
+  double area_mid;  // area on that configuration (viscous only)
 };
 
 inline void gather(const CompositeSet& s, unsigned i, const NodeView& v, Vec2 p[6], Vec2 u[6],
@@ -67,10 +68,11 @@ inline Mat2 sub_gi(const CompositeSet& s, int sub, unsigned i) {
   return {s.gi[4 * sub][i], s.gi[4 * sub + 1][i], s.gi[4 * sub + 2][i], s.gi[4 * sub + 3][i]};
 }
 
-// Kinematics of the four sub-triangles and Jbar; returns Jbar.
+// Kinematics of the four sub-triangles and Jbar; returns Jbar. The rates D_s and the weights of
+// tr Dbar are taken on the configuration p - lag u (NodeView::rate_lag).
 inline double composite_kinematics(const CompositeSet& s, unsigned i, const Vec2 p[6], const Vec2 u[6],
-                                   bool viscous, SubKinematics k[4], double& tr_dbar) {
-  double area = 0.0, tr_weighted = 0.0;
+                                   bool viscous, double lag, SubKinematics k[4], double& tr_dbar) {
+  double area = 0.0, area_mid = 0.0, tr_weighted = 0.0;
   for (int sub = 0; sub < 4; ++sub) {
     const auto& st = composite_sub_triangles[sub];
     SubKinematics& q = k[sub];
@@ -82,11 +84,14 @@ inline double composite_kinematics(const CompositeSet& s, unsigned i, const Vec2
     q.area = q.j * s.sub_area0[sub][i];
     area += q.area;
     if (viscous) {
-      q.d = rate_of_deformation(q.p[0], q.p[1], q.p[2], u[st[0]], u[st[1]], u[st[2]]);
-      tr_weighted += q.area * trace(q.d);
+      const Vec2 m0 = q.p[0] - lag * u[st[0]], m1 = q.p[1] - lag * u[st[1]], m2 = q.p[2] - lag * u[st[2]];
+      q.d = rate_of_deformation(m0, m1, m2, u[st[0]], u[st[1]], u[st[2]]);
+      q.area_mid = 0.5 * cross(m1 - m0, m2 - m0);
+      area_mid += q.area_mid;
+      tr_weighted += q.area_mid * trace(q.d);
     }
   }
-  tr_dbar = viscous ? tr_weighted / area : 0.0;
+  tr_dbar = viscous ? tr_weighted / area_mid : 0.0;
   return area / s.area0[i];
 }
 
@@ -115,7 +120,7 @@ double composite_batch(const CompositeSet& s, const ElementBatch& batch, const L
     gather(s, i, v, p, u, Viscous);
     SubKinematics k[4];
     double tr_dbar = 0.0;
-    const double jbar = composite_kinematics(s, i, p, u, Viscous, k, tr_dbar);
+    const double jbar = composite_kinematics(s, i, p, u, Viscous, v.rate_lag, k, tr_dbar);
     const double g = volumetric_stress(c.law, c.lambda, jbar);
     Vec2 f[6] = {};
     for (int sub = 0; sub < 4; ++sub) {
@@ -124,7 +129,7 @@ double composite_batch(const CompositeSet& s, const ElementBatch& batch, const L
         const SubKinematics& q = k[sub];
         const double shift = 0.5 * (tr_dbar - trace(q.d));
         const Mat2 visc = c.eta * Mat2{q.d.xx + shift, q.d.xy, q.d.yx, q.d.yy + shift};
-        power += q.area * thickness * ddot(visc, q.d);
+        power += q.area_mid * thickness * ddot(visc, q.d);
       }
       Vec2 fs[3];
       triangle_nodal_forces(k[sub].p[0], k[sub].p[1], k[sub].p[2], sigma, half_t, fs);
@@ -171,7 +176,7 @@ double composite_strain_energy(const CompositeSet& s, std::span<const LawConstan
       gather(s, i, v, p, u, false);
       SubKinematics k[4];
       double tr_dbar = 0.0;
-      const double jbar = composite_kinematics(s, i, p, u, false, k, tr_dbar);
+      const double jbar = composite_kinematics(s, i, p, u, false, 0.0, k, tr_dbar);
       double e = s.area0[i] * volumetric_energy(c.law, c.lambda, jbar);
       for (int sub = 0; sub < 4; ++sub) e += s.sub_area0[sub][i] * shear_energy(c.mu, k[sub].f);
       energy += thickness * e;
@@ -191,7 +196,7 @@ void composite_stress(const CompositeSet& s, std::span<const LawConstants> laws,
       gather(s, i, v, p, u, viscous);
       SubKinematics k[4];
       double tr_dbar = 0.0;
-      const double jbar = composite_kinematics(s, i, p, u, viscous, k, tr_dbar);
+      const double jbar = composite_kinematics(s, i, p, u, viscous, v.rate_lag, k, tr_dbar);
       const double g = volumetric_stress(c.law, c.lambda, jbar);
       Mat2 mean{};
       double area = 0.0;

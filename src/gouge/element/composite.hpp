@@ -29,7 +29,8 @@ struct CompositeSet {
 
 CompositeSet build_composite_set(const Mesh& mesh, std::span<const Index> body_law);
 
-// Adds internal forces to view.fx/fy; returns the viscous dissipation rate in W.
+// Adds internal forces to view.fx/fy; returns the viscous dissipation rate in W (rates and areas
+// on the configuration x - view.rate_lag * v, see NodeView).
 double add_composite_forces(const CompositeSet& set, std::span<const LawConstants> laws, double thickness,
                             const NodeView& view);
 

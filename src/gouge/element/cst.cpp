@@ -74,16 +74,19 @@ double cst_batch(const CstSet& s, const ElementBatch& batch, const LawConstants&
     double sxy = m * bxy;
     double syy = m * (byy - 1.0) + g;
     if constexpr (Viscous) {
-      // L = W G^-1, D = sym(L)
+      // L = W G^-1 on the mid-step edges G - lag W (NodeView::rate_lag), D = sym(L)
       const double w1x = v.vx[b] - v.vx[a], w1y = v.vy[b] - v.vy[a];
       const double w2x = v.vx[d] - v.vx[a], w2y = v.vy[d] - v.vy[a];
-      const double detg = e1x * e2y - e2x * e1y;
+      const double lag = v.rate_lag;
+      const double m1x = e1x - lag * w1x, m1y = e1y - lag * w1y;
+      const double m2x = e2x - lag * w2x, m2y = e2y - lag * w2y;
+      const double detg = m1x * m2y - m2x * m1y;
       const double inv = 1.0 / detg;
-      // G^-1 = [[e2y, -e2x], [-e1y, e1x]] / det
-      const double lxx = (w1x * e2y - w2x * e1y) * inv;
-      const double lxy = (-w1x * e2x + w2x * e1x) * inv;
-      const double lyx = (w1y * e2y - w2y * e1y) * inv;
-      const double lyy = (-w1y * e2x + w2y * e1x) * inv;
+      // G^-1 = [[m2y, -m2x], [-m1y, m1x]] / det
+      const double lxx = (w1x * m2y - w2x * m1y) * inv;
+      const double lxy = (-w1x * m2x + w2x * m1x) * inv;
+      const double lyx = (w1y * m2y - w2y * m1y) * inv;
+      const double lyy = (-w1y * m2x + w2y * m1x) * inv;
       const double dxy = 0.5 * (lxy + lyx);
       sxx += eta * lxx;
       syy += eta * lyy;
@@ -161,7 +164,8 @@ void cst_stress(const CstSet& s, std::span<const LawConstants> laws, const NodeV
       if (c.eta > 0.0 && v.vx != nullptr) {
         const Vec2 u0{v.vx[s.n0[i]], v.vy[s.n0[i]]}, u1{v.vx[s.n1[i]], v.vy[s.n1[i]]},
             u2{v.vx[s.n2[i]], v.vy[s.n2[i]]};
-        sigma = sigma + c.eta * rate_of_deformation(p0, p1, p2, u0, u1, u2);
+        const double lag = v.rate_lag;
+        sigma = sigma + c.eta * rate_of_deformation(p0 - lag * u0, p1 - lag * u1, p2 - lag * u2, u0, u1, u2);
       }
       out[s.element[i]] = sigma;
     }

@@ -29,7 +29,8 @@ struct CstSet {
 CstSet build_cst_set(const Mesh& mesh, std::span<const Index> body_law);
 
 // Adds the internal (elastic + viscous) forces of every element to view.fx/fy (N, thickness t in m).
-// Returns the viscous dissipation rate sum(a t eta D:D) in W.
+// Returns the viscous dissipation rate sum(a t eta D:D) in W, with D and the area a on the
+// configuration x - view.rate_lag * v (see NodeView).
 double add_cst_forces(const CstSet& set, std::span<const LawConstants> laws, double thickness,
                       const NodeView& view);
 
@@ -46,7 +47,8 @@ inline Mat2 deformation_gradient(Vec2 x0, Vec2 x1, Vec2 x2, const Mat2& g0_inver
   return Mat2::from_columns(x1 - x0, x2 - x0) * g0_inverse;
 }
 
-// Rate of deformation D = sym(W G^-1) with W the velocity-difference and G the current edge matrix.
+// Rate of deformation D = sym(W G^-1) with W the velocity-difference and G the edge matrix of the
+// positions given (callers pass x - rate_lag * v, see NodeView).
 inline Mat2 rate_of_deformation(Vec2 x0, Vec2 x1, Vec2 x2, Vec2 v0, Vec2 v1, Vec2 v2) {
   const Mat2 g = Mat2::from_columns(x1 - x0, x2 - x0);
   const Mat2 w = Mat2::from_columns(v1 - v0, v2 - v0);

@@ -10,6 +10,13 @@ struct NodeView {
   const double* vy = nullptr;
   double* fx = nullptr;  // forces are added, never overwritten
   double* fy = nullptr;
+  // The velocities belong to the step that ended at x (v^{n-1/2} with x^n): the viscous stress
+  // evaluates the velocity gradient L = W G^-1 on the configuration x - rate_lag * v. The Stepper
+  // sets rate_lag = dt/2, the mid-step configuration x^{n-1/2} where v^{n-1/2} lives; then a rigid
+  // rotation by any angle per step gives a skew L (the Cayley transform of the rotation), so D = 0
+  // exactly (PHYSICS.md 2.4, 7.1 (c)). With L on x^n instead, a spin at rate omega shows a spurious
+  // D = omega^2 dt/2 I. Zero: L on x itself (instantaneous velocities).
+  double rate_lag = 0.0;  // s
 };
 
 // A contiguous range of a kernel's elements that share one colour and one set of law constants.

@@ -21,6 +21,8 @@
 
 #include "../support/continuum.hpp"
 #include "../support/linear_static.hpp"
+#include "gouge/element/composite.hpp"
+#include "gouge/element/cst.hpp"
 #include "gouge/mesh/generators.hpp"
 #include "gouge/solver/time_step.hpp"
 
@@ -50,6 +52,7 @@ double seconds_since(std::chrono::steady_clock::time_point t0) {
 
 struct Static {
   double value = 0.0;
+  double mean_stress_spread = 0.0;  // cylinder: max |(s_xx + s_yy)/2 - p a^2/(b^2 - a^2)| / p over elements
   std::uint64_t steps = 0;
   double seconds = 0.0;
   bool converged = false;
@@ -153,6 +156,20 @@ Static cylinder(Mesh kind, PlaneMode mode, double nu, int n) {
   out.steps = r.steps;
   out.converged = r.converged;
   out.value = radial();
+  // Lame: sigma_rr + sigma_thetatheta = 2 p a^2/(b^2 - a^2) everywhere, so the in-plane mean stress
+  // of every element should be p a^2/(b^2 - a^2); its spread shows pressure checkerboarding.
+  const gouge::NodeView view{s.x.data(), s.y.data(), nullptr, nullptr, nullptr, nullptr};
+  std::vector<gouge::Mat2> stress(composite ? model.mesh.tri6.size() : model.mesh.tri3.size());
+  if (composite) {
+    gouge::composite_stress(model.composite, model.laws, view, stress);
+  } else {
+    gouge::cst_stress(model.cst, model.laws, view, stress);
+  }
+  const double mean_exact = pressure * r_in * r_in / (r_out * r_out - r_in * r_in);
+  for (const gouge::Mat2& m : stress) {
+    out.mean_stress_spread =
+        std::max(out.mean_stress_spread, std::abs(0.5 * (m.xx + m.yy) - mean_exact) / pressure);
+  }
   out.seconds = seconds_since(t0);
   return out;
 }
@@ -276,9 +293,11 @@ TEST(Locking, ThickCylinderPlaneStrainComposite) {
     error[k] = std::abs(c.value - exact) / exact;
     std::printf(
         "cylinder, plane strain, nu = %g, composite 20 x 20: u_r(a) measured %.6e m expected %.6e m (error "
-        "%.3f %%; %llu steps, %.1f s)\n",
-        nus[k], c.value, exact, 100.0 * error[k], static_cast<unsigned long long>(c.steps), c.seconds);
+        "%.3f %%; %llu steps, %.1f s); max |mean stress - p/3|/p measured %.4f expected < 0.1\n",
+        nus[k], c.value, exact, 100.0 * error[k], static_cast<unsigned long long>(c.steps), c.seconds,
+        c.mean_stress_spread);
     EXPECT_TRUE(c.converged);
+    EXPECT_LT(c.mean_stress_spread, 0.1);
     EXPECT_LT(error[k], 0.02);
   }
   // No worse at 0.4999 than at 0.49. The errors agree to a few thousandths of a per cent (the
@@ -304,8 +323,9 @@ TEST(Locking, ThickCylinderPlaneStrainThreeNode) {
     error[k] = std::abs(t.value - exact) / exact;
     std::printf(
         "cylinder, plane strain, nu = %g, 3-node 40 x 40 uniform diagonals: u_r(a) measured %.6e m expected "
-        "%.6e m (error %.3f %%; %llu steps, %.1f s)\n",
-        nus[k], t.value, exact, 100.0 * error[k], static_cast<unsigned long long>(t.steps), t.seconds);
+        "%.6e m (error %.3f %%; %llu steps, %.1f s); max |mean stress - p/3|/p %.3f\n",
+        nus[k], t.value, exact, 100.0 * error[k], static_cast<unsigned long long>(t.steps), t.seconds,
+        t.mean_stress_spread);
     EXPECT_TRUE(t.converged);
   }
   EXPECT_GT(error[1], 0.05);

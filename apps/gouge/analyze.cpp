@@ -46,12 +46,19 @@ std::string read_text(const fs::path& path) {
   return s.str();
 }
 
-// summary.json is the analysis' file (DESIGN.md section 6); refuse to replace one written by anything else.
-void check_summary_is_ours(const fs::path& path) {
+// summary.json is the analysis' file (DESIGN.md section 6). One that `gouge run` wrote (its step
+// count and checks) is moved aside to run_summary.json; anything else is not replaced.
+void make_room_for_summary(const fs::path& path) {
   if (!fs::exists(path)) return;
-  if (read_text(path).find("\"kind\": \"gouge analysis\"") == std::string::npos) {
-    fail("{} exists and was not written by `gouge analyze`; move it away to analyse this run", path.string());
+  const std::string text = read_text(path);
+  if (text.find("\"kind\": \"gouge analysis\"") != std::string::npos) return;
+  if (text.find("\"checks\":") != std::string::npos && text.find("\"gouge_version\":") != std::string::npos) {
+    const fs::path aside = path.parent_path() / "run_summary.json";
+    fs::rename(path, aside);
+    logger()->warn("{} was written by `gouge run`: moved to {}", path.string(), aside.string());
+    return;
   }
+  fail("{} exists and was not written by `gouge analyze`; move it away to analyse this run", path.string());
 }
 
 std::string format_number(double v, const char* unit) {
@@ -75,7 +82,7 @@ Json analyse_one(const std::string& dir, const AnalyzeOptions& o) {
 
   const fs::path h5 = fs::path(dir) / "analysis.h5";
   const fs::path json = fs::path(dir) / "summary.json";
-  check_summary_is_ours(json);
+  make_room_for_summary(json);
   write_analysis_h5(h5.string(), run, params, r);
   Json summary = summary_json(run, params, r);
   write_text_file(json.string(), summary.dump());

@@ -8,6 +8,7 @@ not have (snapshots for Figs 3-5) raises Skip with the reason.
 
 from __future__ import annotations
 
+import textwrap
 from dataclasses import dataclass, field
 from pathlib import Path
 
@@ -379,7 +380,9 @@ def fig04_deformation(runs: list[Run], out: Path, formats: list[str]) -> Figure:
     k0 = snaps.nearest(r.shear_start_time)
     k1 = len(snaps) - 1
     start, end = snaps.get(k0), snaps.get(k1)
-    fig, axes = plt.subplots(2, 1, figsize=(8.0, 6.5))
+    extent = np.ptp(end.points, axis=0)
+    wide = extent[1] < 0.5 * extent[0]  # a long model: the panels one above the other
+    fig, axes = plt.subplots(2, 1, figsize=(8.0, 6.5)) if wide else plt.subplots(1, 2, figsize=(10.0, 4.6))
     s1 = style.finite(end.sigma_1 if end.sigma_1 is not None else [0.0]) * KPA
     vmax = np.percentile(s1, 99) if len(s1) else None
     pc = _stress_map(axes[0], end, vmin=0.0 if vmax else None, vmax=vmax)
@@ -510,7 +513,7 @@ def fig03_model(runs: list[Run], out: Path, formats: list[str]) -> Figure:
     gx0, gx1, gy0, gy1 = (v * MM for v in _gouge_box(snap))
     n_grains = len(np.unique(snap.body[kinds == 0])) if snap.body is not None and (kinds == 0).any() else 0
     notes.append(f"gouge {gx1 - gx0:.1f} mm long, {gy1 - gy0:.2f} mm thick, {n_grains} grains")
-    ax.set_title("(a) the model as built: " + "; ".join(notes), wrap=True)
+    ax.set_title("\n".join(textwrap.wrap("(a) the model as built: " + "; ".join(notes), 100)))
     ax.set_xlim(xmin - 0.03 * span, xmax + 0.06 * span)
     ax.set_ylim(ymin - 0.08 * span, ymax + 0.03 * span)
 

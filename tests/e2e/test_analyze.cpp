@@ -103,11 +103,17 @@ TEST(Analyze, RefusalsSayWhatIsWrong) {
   EXPECT_EQ(r.status, 1);
   EXPECT_NE(r.output.find("analysis.coherence"), std::string::npos) << r.output;
 
-  // A summary.json that is not the analysis' own is not overwritten.
+  // A summary.json that is neither the analysis' nor the run's own is not overwritten.
   std::ofstream(shortrun / "summary.json") << "{\"case\": \"wave_bar\"}\n";
   r = gouge_cmd("analyze " + shortrun.string() + " --from 0");
   EXPECT_EQ(r.status, 1);
   EXPECT_NE(r.output.find("was not written by `gouge analyze`"), std::string::npos) << r.output;
+  // The one `gouge run` writes (steps, checks) is moved aside.
+  std::ofstream(shortrun / "summary.json") << "{\n  \"gouge_version\": \"0.1.0\",\n  \"checks\": [\n  ]\n}\n";
+  r = gouge_cmd("analyze " + shortrun.string() + " --from 0");
+  EXPECT_EQ(r.status, 0) << r.output;
+  EXPECT_NE(read_file(shortrun / "run_summary.json").find("\"checks\""), std::string::npos);
+  EXPECT_NE(read_file(shortrun / "summary.json").find("gouge analysis"), std::string::npos);
 }
 
 TEST(Analyze, RunStillBeingWritten) {

@@ -210,7 +210,16 @@ RunData read_run(const std::string& dir, double from, FrictionSource friction) {
     fail("{}: the run has not reached the shear phase (phases recorded: {}; last record at {} s)", where,
          join(seen), r.last_time);
   }
+  // The shear phase began at the first shear record, or earlier by the record's phase_time when the
+  // run records it (the time since the current phase began).
   r.shear_start_time = time[first_shear];
+  if (file.contains("phase_time")) {
+    const std::vector<double> phase_time = read_doubles(file, "phase_time");
+    if (first_shear < phase_time.size() && std::isfinite(phase_time[first_shear]) &&
+        phase_time[first_shear] >= 0.0) {
+      r.shear_start_time -= phase_time[first_shear];
+    }
+  }
   // A small tolerance so that a record exactly at `from` (up to rounding of the time) is included.
   const double tol = 1e-9 * std::max(1.0, std::abs(r.shear_start_time + from));
   std::size_t first = rows;

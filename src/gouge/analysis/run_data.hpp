@@ -44,7 +44,7 @@ struct RunData {
   std::size_t rows_in_file = 0;  // records read (the shortest dataset)
   std::vector<std::string> phase_names;
   std::size_t shear_rows = 0;     // records in the shear phase
-  double shear_start_time = nan;  // time of the first shear record (s)
+  double shear_start_time = nan;  // time of the first shear record, minus its phase_time if recorded (s)
   double last_time = nan;         // time of the last record read (s)
 
   // The analysed window: shear records with time - shear_start_time >= from (rows first_row ..).

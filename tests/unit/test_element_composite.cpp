@@ -83,6 +83,7 @@ gouge::Material material(StressLaw law, double viscosity = 0.0) {
 }
 
 TEST(CompositeKernel, ForcesAreMinusTheEnergyGradient) {
+  const gouge::test::SingleThread serial;  // many small kernel calls, see SingleThread
   for (StressLaw law : all_laws) {
     Kernel k(gouge::perturb(gouge::rectangle_tri6(1.0, 0.8, 2, 2), 0.3, 9), material(law));
     gouge::Rng rng(4);
@@ -115,6 +116,7 @@ TEST(CompositeKernel, ForcesAreMinusTheEnergyGradient) {
 }
 
 TEST(CompositeKernel, ClosedLoopDoesNoWork) {
+  const gouge::test::SingleThread serial;  // many small kernel calls, see SingleThread
   // Work of the internal forces around a closed path in configuration space (trapezoid rule on a
   // fine parametrisation), against the work scale: zero for conservative forces (PHYSICS.md 3.3).
   Kernel k(one_element(), material(StressLaw::munjiza));
@@ -156,6 +158,7 @@ TEST(CompositeKernel, ClosedLoopDoesNoWork) {
 }
 
 TEST(CompositeKernel, ForcesHaveZeroResultantAndZeroMoment) {
+  const gouge::test::SingleThread serial;  // many small kernel calls, see SingleThread
   gouge::Rng rng(17);
   double worst_f = 0.0, worst_m = 0.0;
   for (int trial = 0; trial < 100; ++trial) {
@@ -394,6 +397,33 @@ TEST(CompositeKernel, MidStepRateVanishesForFiniteRotationSteps) {
     EXPECT_LT(visc, 1e-12);
     EXPECT_LT(std::abs(power), 1e-12 * eta * omega * omega * thickness);
   }
+}
+
+// Element colouring makes the nodal sums independent of the thread count: forces computed on one
+// and on two threads agree bitwise; the viscous dissipation (a reduction) to rounding.
+TEST(CompositeKernel, ForcesDoNotDependOnTheThreadCount) {
+  Kernel k(gouge::perturb(gouge::rectangle_tri6(1.0, 1.0, 20, 20), 0.3, 1),
+           material(StressLaw::munjiza, 30.0));
+  gouge::Rng rng(5);
+  for (std::size_t i = 0; i < k.nodes(); ++i) {
+    k.place(i, k.reference(i) + Vec2{rng.uniform(-0.003, 0.003), rng.uniform(-0.003, 0.003)});
+    k.vx[i] = rng.uniform(-1, 1);
+    k.vy[i] = rng.uniform(-1, 1);
+  }
+  double power[2];
+  std::vector<double> fx[2], fy[2];
+  for (int threads = 1; threads <= 2; ++threads) {
+    omp_set_num_threads(threads);
+    power[threads - 1] = k.forces();
+    fx[threads - 1] = k.fx;
+    fy[threads - 1] = k.fy;
+  }
+  const gouge::test::SingleThread restore;
+  std::printf("1 vs 2 threads: forces identical %s; dissipation %.17e vs %.17e W\n",
+              fx[0] == fx[1] && fy[0] == fy[1] ? "yes" : "no", power[0], power[1]);
+  EXPECT_TRUE(fx[0] == fx[1]);
+  EXPECT_TRUE(fy[0] == fy[1]);
+  EXPECT_NEAR(power[0], power[1], 1e-12 * power[0]);
 }
 
 }  // namespace

@@ -88,6 +88,7 @@ Mat2 random_f(gouge::Rng& rng, double amount) {
 }
 
 TEST(CstKernel, ForcesHaveZeroResultantAndZeroMoment) {
+  const gouge::test::SingleThread serial;  // many small kernel calls, see SingleThread
   gouge::Rng rng(11);
   double worst_f = 0.0, worst_m = 0.0;
   for (int trial = 0; trial < 200; ++trial) {
@@ -124,6 +125,7 @@ TEST(CstKernel, ForcesHaveZeroResultantAndZeroMoment) {
 }
 
 TEST(CstKernel, ForcesAreMinusTheEnergyGradient) {
+  const gouge::test::SingleThread serial;  // many small kernel calls, see SingleThread
   for (StressLaw law : all_laws) {
     Kernel k(gouge::perturb(gouge::rectangle_tri3(1.0, 0.8, 3, 2), 0.3, 5), material(law));
     gouge::Rng rng(3);
@@ -372,6 +374,33 @@ TEST(CstKernel, BatchesCoverEveryElementOnce) {
     }
   }
   for (int s : seen) EXPECT_EQ(s, 1);
+}
+
+// Element colouring makes the nodal sums independent of the thread count: forces computed on one
+// and on two threads agree bitwise; the viscous dissipation (a reduction) to rounding.
+TEST(CstKernel, ForcesDoNotDependOnTheThreadCount) {
+  Kernel k(gouge::perturb(gouge::rectangle_tri3(1.0, 1.0, 40, 40), 0.3, 1),
+           material(StressLaw::munjiza, 30.0));
+  gouge::Rng rng(5);
+  for (std::size_t i = 0; i < k.nodes(); ++i) {
+    k.place(i, k.reference(i) + Vec2{rng.uniform(-0.003, 0.003), rng.uniform(-0.003, 0.003)});
+    k.vx[i] = rng.uniform(-1, 1);
+    k.vy[i] = rng.uniform(-1, 1);
+  }
+  double power[2];
+  std::vector<double> fx[2], fy[2];
+  for (int threads = 1; threads <= 2; ++threads) {
+    omp_set_num_threads(threads);
+    power[threads - 1] = k.forces();
+    fx[threads - 1] = k.fx;
+    fy[threads - 1] = k.fy;
+  }
+  const gouge::test::SingleThread restore;
+  std::printf("1 vs 2 threads: forces identical %s; dissipation %.17e vs %.17e W\n",
+              fx[0] == fx[1] && fy[0] == fy[1] ? "yes" : "no", power[0], power[1]);
+  EXPECT_TRUE(fx[0] == fx[1]);
+  EXPECT_TRUE(fy[0] == fy[1]);
+  EXPECT_NEAR(power[0], power[1], 1e-12 * power[0]);
 }
 
 }  // namespace

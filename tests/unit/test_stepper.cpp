@@ -59,6 +59,7 @@ Model triangle_model(double side = 0.1) {
 // mu) eps I, energy A t 2(lambda* + mu) eps^2, kinetic (1/2)(rho A t/3) side^2 deps^2, so
 // omega^2 = 12 (lambda* + mu)/(rho side^2). Leap-frog: sin(omega_h dt/2) = omega dt/2.
 TEST(Stepper, BreathingModeHasTheLeapFrogFrequency) {
+  const gouge::test::SingleThread serial;  // many small kernel calls, see SingleThread
   const double side = 0.1;
   Model model = triangle_model(side);
   model.prepare();
@@ -102,6 +103,7 @@ TEST(Stepper, BreathingModeHasTheLeapFrogFrequency) {
 }
 
 TEST(Stepper, PrescribedVelocityIsImposedExactly) {
+  const gouge::test::SingleThread serial;  // many small kernel calls, see SingleThread
   Model model = one_body_model(gouge::rectangle_tri3(2.0, 1.0, 4, 2),
                                make_material("m", rho, youngs, poisson, PlaneMode::plane_stress), thickness);
   const auto& body = gouge::rectangle_tri3(2.0, 1.0, 4, 2);
@@ -138,6 +140,7 @@ TEST(Stepper, PrescribedVelocityIsImposedExactly) {
 // first step (plus alpha m V/2 with mass damping), then alpha m V; its work is the kinetic energy
 // given (plus the energy damped).
 TEST(Stepper, ReactionIsTheForceNeeded) {
+  const gouge::test::SingleThread serial;  // many small kernel calls, see SingleThread
   const double side = 0.1;
   for (double alpha : {0.0, 40.0}) {
     Model model = triangle_model(side);
@@ -177,6 +180,7 @@ TEST(Stepper, ReactionIsTheForceNeeded) {
 
 // A block resting on a clamped base under gravity: at equilibrium the reactions carry its weight.
 TEST(Stepper, StaticReactionsCarryTheWeight) {
+  const gouge::test::SingleThread serial;  // many small kernel calls, see SingleThread
   const BodyMesh body = gouge::rectangle_tri3(0.4, 0.2, 4, 2);
   Model model =
       one_body_model(body, make_material("m", rho, youngs, poisson, PlaneMode::plane_stress), thickness);
@@ -204,6 +208,7 @@ TEST(Stepper, StaticReactionsCarryTheWeight) {
 // g t^2/2 + g dt t/2; starting instead from v^{-1/2} = -g dt/2 (at rest at t = 0, the
 // central-difference initialisation) gives exactly g t^2/2.
 TEST(Stepper, FreeFallFollowsTheLeapFrogSolution) {
+  const gouge::test::SingleThread serial;  // many small kernel calls, see SingleThread
   const double g = 9.81, dt = 1e-3;
   const int steps = 1000;
   for (bool centred : {false, true}) {
@@ -236,6 +241,7 @@ TEST(Stepper, FreeFallFollowsTheLeapFrogSolution) {
 }
 
 TEST(Stepper, MassDampingFollowsItsUpdateFormula) {
+  const gouge::test::SingleThread serial;  // many small kernel calls, see SingleThread
   Model model = triangle_model();
   model.prepare();
   State s = State::at_rest(model);

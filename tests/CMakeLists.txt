@@ -11,7 +11,9 @@ function(gouge_test_suite kind)
   target_link_libraries(${kind}_tests PRIVATE gouge_lib GTest::gtest GTest::gtest_main)
   target_compile_definitions(${kind}_tests PRIVATE GOUGE_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
                              GOUGE_BINARY="$<TARGET_FILE:gouge>" GOUGE_PYTHON="${GOUGE_PYTHON}")
-  gtest_discover_tests(${kind}_tests PROPERTIES LABELS ${kind} DISCOVERY_TIMEOUT 60)
+  # CTest runs two tests at a time on the 2-core CI machine: one OpenMP thread each (a test that
+  # measures thread independence sets its own count), so that the suite does not oversubscribe.
+  gtest_discover_tests(${kind}_tests PROPERTIES LABELS ${kind} ENVIRONMENT OMP_NUM_THREADS=1 DISCOVERY_TIMEOUT 60)
 endfunction()
 
 gouge_test_suite(unit)

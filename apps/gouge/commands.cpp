@@ -359,8 +359,8 @@ int command_run(const RunOptions& o) {
         r.passed() ? "" : "  FAILED");
     ok = ok && r.passed();
   }
-  write_summary_json(dir / "summary.json", *c, checks, progress.elapsed_s(), state.step);
-  logger()->info("results in {}/: timeseries.h5 (time series), summary.json, config.toml, log.txt{}",
+  write_summary_json(dir / "run_summary.json", *c, checks, progress.elapsed_s(), state.step);
+  logger()->info("results in {}/: timeseries.h5 (time series), run_summary.json (checks), config.toml, log.txt{}",
                  dir.string(), c->snapshot_every > 0 ? ", fields.pvd (snapshots for ParaView)" : "");
   close_log_files();
   return ok ? 0 : 3;

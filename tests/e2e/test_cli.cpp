@@ -55,10 +55,10 @@ TEST(Cli, WaveBarRunsAndMeasuresTheWaveSpeed) {
                        " --set model.nx=250 --set model.ny=5 --set model.width=0.01 --threads 2");
   std::printf("%s", r.output.c_str());
   ASSERT_EQ(r.status, 0) << r.output;
-  for (const char* f : {"timeseries.h5", "config.toml", "log.txt", "summary.json"}) {
+  for (const char* f : {"timeseries.h5", "config.toml", "log.txt", "run_summary.json"}) {
     EXPECT_TRUE(fs::exists(dir / f)) << f;
   }
-  std::ifstream s(dir / "summary.json");
+  std::ifstream s(dir / "run_summary.json");
   std::stringstream text;
   text << s.rdbuf();
   EXPECT_NE(text.str().find("\"passed\": true"), std::string::npos) << text.str();

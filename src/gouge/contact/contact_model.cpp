@@ -75,6 +75,19 @@ bool ContactModel::needs_rebuild(const double* x, const double* y) const {
 
 void ContactModel::rebuild(const double* x, const double* y) {
   broad_.find_pairs(ct_, x, y, skin_, pairs_);
+  build_adjacency();
+  const std::size_t m = ct_.contact_nodes.size();
+  x_build_.resize(m);
+  y_build_.resize(m);
+  for (std::size_t k = 0; k < m; ++k) {
+    x_build_[k] = x[ct_.contact_nodes[k]];
+    y_build_[k] = y[ct_.contact_nodes[k]];
+  }
+  built_ = true;
+  ++rebuilds_;
+}
+
+void ContactModel::build_adjacency() {
   const Index n = ct_.size();
   adjacency_begin_.assign(n + 1, 0);
   for (const CandidatePair& p : pairs_) {
@@ -95,15 +108,6 @@ void ContactModel::rebuild(const double* x, const double* y) {
                 return u.body != v.body ? u.body < v.body : u.triangle < v.triangle;
               });
   }
-  const std::size_t m = ct_.contact_nodes.size();
-  x_build_.resize(m);
-  y_build_.resize(m);
-  for (std::size_t k = 0; k < m; ++k) {
-    x_build_[k] = x[ct_.contact_nodes[k]];
-    y_build_[k] = y[ct_.contact_nodes[k]];
-  }
-  built_ = true;
-  ++rebuilds_;
 }
 
 void ContactModel::add_forces(const State& /*state*/, const NodeView& view, double dt) {
@@ -128,6 +132,20 @@ void ContactModel::evaluate(const NodeView& view, double dt) {
     frames_[i] = {x0, y0, g22 * inv, -g12 * inv, -g21 * inv, g11 * inv};
   }
 
+  // Frictional work, by the trapezoidal rule of the Stepper's ledger: step m's tangential forces do
+  // work f^m . (v^{m-1/2} + v^{m+1/2}) dt / 2. The half with v^{m+1/2} is only known now (these
+  // are the velocities of this call), so it is added here, half a step late.
+  double dissipated = 0.0;
+  if (restored_) {
+    dissipated = restored_pending_;
+    restored_ = false;
+  } else {
+    for (const auto& buffer : records_) {
+      for (const ContactPoint& p : buffer) dissipated += tangential_dissipation(p, view, dt);
+    }
+  }
+  last_dt_ = dt;
+
   // Targets in parallel, each thread a contiguous range (schedule(static)), into its own buffer.
   current_ ^= 1;
   const int threads = omp_get_max_threads();
@@ -145,7 +163,7 @@ void ContactModel::evaluate(const NodeView& view, double dt) {
   // Deterministic scatter in target order.
   double* fx = view.fx;
   double* fy = view.fy;
-  double potential = 0.0, dissipated = 0.0;
+  double potential = 0.0;
   for (const auto& buffer : records_) {
     for (const ContactPoint& p : buffer) {
       const double wa = 1.0 - p.s, wb = p.s;
@@ -158,11 +176,22 @@ void ContactModel::evaluate(const NodeView& view, double dt) {
         fy[p.c[i]] -= p.lambda[i] * p.force.y;
       }
       potential += p.energy;
-      dissipated += p.dissipation;
+      dissipated += tangential_dissipation(p, view, dt);
     }
   }
   potential_ = potential;
   dissipated_ = dissipated;
+}
+
+double ContactModel::tangential_dissipation(const ContactPoint& p, const NodeView& view, double dt) {
+  // -F_t . (v_target - v_contactor) dt / 2, F_t the tangential part of the force on the point.
+  const Vec2 ft = p.friction;
+  const double* vx = view.vx;
+  const double* vy = view.vy;
+  const Vec2 vt{(1.0 - p.s) * vx[p.a] + p.s * vx[p.b], (1.0 - p.s) * vy[p.a] + p.s * vy[p.b]};
+  const Vec2 vc{p.lambda[0] * vx[p.c[0]] + p.lambda[1] * vx[p.c[1]] + p.lambda[2] * vx[p.c[2]],
+                p.lambda[0] * vy[p.c[0]] + p.lambda[1] * vy[p.c[1]] + p.lambda[2] * vy[p.c[2]]};
+  return -0.5 * dt * dot(ft, vt - vc);
 }
 
 void ContactModel::evaluate_target(Index t, const NodeView& view, double dt, std::vector<ContactPoint>& out,
@@ -318,15 +347,32 @@ void ContactModel::evaluate_target(Index t, const NodeView& view, double dt, std
       cp.normal = normal;
       cp.normal_force = fn;
       cp.tangential_force = fr.force;
-      cp.force = fn * normal - fr.force * tangent;
+      cp.friction = -fr.force * tangent;
+      cp.force = fn * normal + cp.friction;
       cp.energy = penalty_energy(area, penalty, lmin, height, th);
-      cp.dissipation = fr.force * slip_rate * dt;
       out.push_back(cp);
     }
   }
 }
 
-void ContactModel::save(Blob& blob) const {
+void ContactModel::save(Blob& blob, const NodeView* view) const {
+  if (view != nullptr) {
+    double pending = 0.0;
+    for (const auto& buffer : records_) {
+      for (const ContactPoint& p : buffer) pending += tangential_dissipation(p, *view, last_dt_);
+    }
+    blob.doubles["contact_pending_dissipation"] = {pending};
+  }
+  blob.doubles["contact_x_build"] = x_build_;
+  blob.doubles["contact_y_build"] = y_build_;
+  std::vector<std::int64_t> pairs;
+  pairs.reserve(2 * pairs_.size());
+  for (const CandidatePair& p : pairs_) {
+    pairs.push_back(p.first);
+    pairs.push_back(p.second);
+  }
+  blob.ints["contact_pairs"] = std::move(pairs);
+  blob.ints["contact_built"] = {built_ ? 1 : 0};
   const std::vector<std::uint8_t>& count = history_count_[current_];
   const std::vector<History>& slots = history_[current_];
   std::vector<std::int64_t> point, body, edge;
@@ -382,9 +428,27 @@ void ContactModel::restore(const Blob& blob) {
   evaluations_ = static_cast<std::uint64_t>(counters[0]);
   rebuilds_ = static_cast<std::uint64_t>(counters[1]);
   history_overflows_ = static_cast<std::uint64_t>(counters[2]);
-  built_ = false;
   for (auto& r : records_) r.clear();
   potential_ = dissipated_ = 0.0;
+  built_ = blob.get_int("contact_built") != 0;
+  const auto& pairs = blob.get_ints("contact_pairs");
+  pairs_.clear();
+  for (std::size_t k = 0; k + 1 < pairs.size(); k += 2) {
+    const auto a = static_cast<Index>(pairs[k]), b = static_cast<Index>(pairs[k + 1]);
+    if (a >= b || b >= ct_.size()) fail("checkpoint: contact pair ({}, {}) does not fit this model", a, b);
+    pairs_.push_back({a, b});
+  }
+  if (built_) {
+    x_build_ = blob.get_doubles("contact_x_build");
+    y_build_ = blob.get_doubles("contact_y_build");
+    if (x_build_.size() != ct_.contact_nodes.size() || y_build_.size() != ct_.contact_nodes.size()) {
+      fail("checkpoint: the contact build positions do not fit this model");
+    }
+    build_adjacency();
+  }
+  const auto pending = blob.doubles.find("contact_pending_dissipation");
+  restored_ = pending != blob.doubles.end();
+  restored_pending_ = restored_ ? pending->second.at(0) : 0.0;
 }
 
 std::vector<ContactPoint> ContactModel::contact_points() const {

@@ -35,9 +35,12 @@
 // arrays (double-buffered), no node-based containers.
 //
 // Energies: potential_energy() = sum over active points of (1/2) k_p h^2 (PHYSICS.md 7.5);
-// dissipated_last_step() = sum of f_T v_r dt, the work of the tangential forces in the step
-// (positive while sliding; while sticking it is the elastic work of the tangential springs, which
-// the return map dissipates when the contact ends).
+// dissipated_last_step() = the work done against the tangential forces, sum of f_T v_r dt, with
+// v_r averaged over the step as the Stepper's ledger does for every other work,
+// f^n (v^{n-1/2} + v^{n+1/2})/2 dt; the half with v^{n+1/2} is added by the next call (half a step
+// late), so the energy balance holds to the accuracy of the integrator. It is positive while
+// sliding; while sticking it includes the elastic work of the tangential springs, which the
+// return map dissipates when the contact ends.
 #pragma once
 
 #include <array>
@@ -64,10 +67,10 @@ struct ContactPoint {
   std::array<double, 3> lambda{};
   Vec2 normal;                    // outward unit normal of the contacting edge
   double normal_force = 0.0;      // f_N (N)
-  double tangential_force = 0.0;  // f_T (N); the force on the point is f_N n - f_T t_T
-  Vec2 force;                     // on the target point (N)
+  double tangential_force = 0.0;  // f_T (N), with the sign of the slip d
+  Vec2 friction;                  // tangential force on the target point, -f_T t_T (N)
+  Vec2 force;                     // on the target point, f_N n + friction (N)
   double energy = 0.0;            // (1/2) k_p h^2 (J)
-  double dissipation = 0.0;       // f_T v_r dt (J)
 };
 
 // Summed contact force between two bodies in the last evaluation.
@@ -126,9 +129,14 @@ class ContactModel final : public ForceContributor {
 
   // Restart state (the friction history and the counters) for checkpoints: arrays named
   // contact_history_* and contact_counters. restore() checks that the arrays fit this model (same
-  // mesh and points per edge) and makes the next evaluation rebuild the pairs; a restored run
-  // computes the same forces as the uninterrupted one.
-  void save(Blob& blob) const;
+  // mesh and points per edge) and restores the candidate pairs; a restored run computes the same
+  // forces, bit for bit, as the uninterrupted one.
+  // `view` holds the velocities after the last step (v^{n+1/2}): the half of the last step's
+  // frictional work that is booked in the next evaluation is computed from them and saved, so that
+  // a resumed run books exactly the same work. The candidate pairs and the positions they were
+  // built at are saved too, so that a resumed run rebuilds when the uninterrupted one does.
+  // Without `view` that half is not saved (the resumed run then books it as zero).
+  void save(Blob& blob, const NodeView* view = nullptr) const;
   void restore(const Blob& blob);
 
   static constexpr int history_slots = 4;  // contactor bodies remembered per target point
@@ -156,6 +164,7 @@ class ContactModel final : public ForceContributor {
     const Index u1 = t[(code % 4 + 1) % 3], u2 = t[(code % 4 + 2) % 3];
     return {x[u2] - x[u1], y[u2] - y[u1]};
   }
+  static double tangential_dissipation(const ContactPoint& p, const NodeView& view, double dt);
   void rebuild(const double* x, const double* y);
   bool needs_rebuild(const double* x, const double* y) const;
   void evaluate_target(Index t, const NodeView& view, double dt, std::vector<ContactPoint>& out,
@@ -181,6 +190,10 @@ class ContactModel final : public ForceContributor {
   double potential_ = 0.0, dissipated_ = 0.0;
   std::uint64_t evaluations_ = 0, rebuilds_ = 0, history_overflows_ = 0;
   bool built_ = false;
+  double last_dt_ = 0.0;
+  bool restored_ = false;          // the next evaluation follows a restore
+  double restored_pending_ = 0.0;  // late half of the frictional work of the step before the restore
+  void build_adjacency();
 };
 
 }  // namespace gouge

@@ -147,17 +147,26 @@ const char* known_presets() {
   return "wave_bar, fault_gouge";
 }
 
+// Every key must have been read, except the [analysis] table, which belongs to `gouge analyze`
+// (it may sit in a run's configuration and is kept in the resolved config.toml).
+void check_unread(Config& config) {
+  for (const std::string& key : config.table_keys()) {
+    if (key == "analysis") continue;
+    config.sub(key).check_no_unknown_keys();
+  }
+}
+
 std::unique_ptr<Case> build_case(Config& config) {
   const std::string preset = config.require_string("model.preset", {"wave_bar", "fault_gouge"});
   // Read every key first so that a bad configuration is refused before any meshing.
   if (preset == "wave_bar") {
     const WaveBarParams p = read_wave_bar(config);
-    config.check_no_unknown_keys();
+    check_unread(config);
     return make_wave_bar(p);
   }
   if (preset == "fault_gouge") {
     const FaultGougeParams p = read_fault_gouge(config);
-    config.check_no_unknown_keys();
+    check_unread(config);
     return make_fault_gouge(p);
   }
   fail("model.preset = '{}': unknown (known: {})", preset, known_presets());

@@ -76,7 +76,11 @@ void FaultProtocol::set_consolidation_speed(Stepper& stepper, double elapsed) co
 void FaultProtocol::enter(Phase next, Stepper& stepper, const State& state, const std::string& reason) {
   logger()->info("phase '{}' ended at t = {:.6g} s (step {}): {}", phase_name(phase_), state.time, state.step,
                  reason);
-  if (phase_ == Phase::consolidate) start_stress_ = top_stress_;
+  if (phase_ == Phase::consolidate) {
+    start_stress_ = top_stress_;
+    record_.consolidation_stress = top_stress_;
+  }
+  if (phase_ == Phase::relax) record_.relaxed_load = -stepper.group_load("bottom_bar").y;
   phase_ = next;
   phase_start_ = state.time;
   if (next != Phase::done) logger()->info("phase '{}' begins", phase_name(next));
@@ -153,6 +157,11 @@ void FaultProtocol::before_step(Stepper& stepper, const State& state) {
       }
       break;
     case Phase::shear:
+      if (state.step > 0) {
+        record_.shear_load_sum += -stepper.group_load("bottom_bar").y;
+        record_.shear_applied_sum += applied_force(t);
+        record_.shear_steps += 1;
+      }
       if (elapsed >= p_.shear_duration) {
         enter(Phase::done, stepper, state,
               fmt::format("sheared for protocol.shear_duration = {} s ({:.4g} m at V = {} m/s)",
@@ -175,8 +184,8 @@ std::uint64_t FaultProtocol::estimated_steps(double dt, double consolidation_dis
 }
 
 FaultProtocol::Snapshot FaultProtocol::snapshot() const {
-  return {
-      static_cast<int>(phase_), phase_start_, start_stress_, ke_peak_, ke_window_, window_step_, top_stress_};
+  return {static_cast<int>(phase_), phase_start_, start_stress_, ke_peak_, ke_window_, window_step_, top_stress_,
+          record_};
 }
 
 void FaultProtocol::restore(const Snapshot& s) {
@@ -187,6 +196,7 @@ void FaultProtocol::restore(const Snapshot& s) {
   ke_window_ = s.ke_window;
   window_step_ = s.window_step;
   top_stress_ = s.top_stress;
+  record_ = s.record;
 }
 
 }  // namespace gouge

@@ -63,6 +63,17 @@ class FaultProtocol {
   // Rough number of steps the whole protocol takes (for progress estimates).
   std::uint64_t estimated_steps(double dt, double consolidation_distance) const;
 
+  // What each phase ended with (for the run's closing checks).
+  struct Record {
+    double consolidation_stress = 0.0;  // top-bar normal stress when consolidation ended (Pa)
+    double relaxed_load = 0.0;          // plate's push on the bottom bar when relaxation ended (N)
+    double shear_load_sum = 0.0;        // sum over shear steps of that push (N)
+    double shear_applied_sum = 0.0;     // sum over shear steps of the applied force (N)
+    std::uint64_t shear_steps = 0;
+  };
+  const Record& record() const { return record_; }
+  const ProtocolParams& params() const { return p_; }
+
   // Protocol state for checkpoints.
   struct Snapshot {
     int phase = 0;
@@ -72,6 +83,7 @@ class FaultProtocol {
     double ke_window = -1.0;
     std::uint64_t window_step = 0;
     double top_stress = 0.0;
+    Record record;
   };
   Snapshot snapshot() const;
   void restore(const Snapshot& s);
@@ -90,6 +102,7 @@ class FaultProtocol {
   double ke_window_ = -1.0;
   std::uint64_t window_step_ = 0;
   double top_stress_ = 0.0;
+  Record record_;
 };
 
 }  // namespace gouge

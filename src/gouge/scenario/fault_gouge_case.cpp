@@ -97,7 +97,8 @@ class FaultGougeCase final : public Case {
     return out;
   }
 
-  void start(Stepper& stepper, State& /*state*/) override {
+  void start(Stepper& stepper, State& state) override {
+    state_ = &state;
     stepper.add_contributor(*contact_);
     protocol_->apply(stepper);
   }
@@ -200,8 +201,12 @@ class FaultGougeCase final : public Case {
     const FaultProtocol::Snapshot s = protocol_->snapshot();
     blob.ints["protocol_phase"] = {s.phase};
     blob.ints["protocol_window_step"] = {static_cast<std::int64_t>(s.window_step)};
-    blob.doubles["protocol"] = {s.phase_start, s.start_stress, s.ke_peak, s.ke_window, s.top_stress};
-    contact_->save(blob);
+    blob.doubles["protocol"] = {s.phase_start,         s.start_stress,          s.ke_peak,
+                                s.ke_window,           s.top_stress,            s.record.consolidation_stress,
+                                s.record.relaxed_load, s.record.shear_load_sum, s.record.shear_applied_sum};
+    blob.ints["protocol_shear_steps"] = {static_cast<std::int64_t>(s.record.shear_steps)};
+    const NodeView view{state_->x.data(), state_->y.data(), state_->vx.data(), state_->vy.data(), nullptr, nullptr};
+    contact_->save(blob, &view);
   }
 
   void restore(const Blob& blob) override {
@@ -209,14 +214,37 @@ class FaultGougeCase final : public Case {
     s.phase = static_cast<int>(blob.get_int("protocol_phase"));
     s.window_step = static_cast<std::uint64_t>(blob.get_int("protocol_window_step"));
     const auto& d = blob.get_doubles("protocol");
-    if (d.size() != 5) fail("checkpoint: array 'protocol' has {} values, expected 5", d.size());
+    if (d.size() != 9) fail("checkpoint: array 'protocol' has {} values, expected 9", d.size());
     s.phase_start = d[0];
     s.start_stress = d[1];
     s.ke_peak = d[2];
     s.ke_window = d[3];
     s.top_stress = d[4];
+    s.record.consolidation_stress = d[5];
+    s.record.relaxed_load = d[6];
+    s.record.shear_load_sum = d[7];
+    s.record.shear_applied_sum = d[8];
+    s.record.shear_steps = static_cast<std::uint64_t>(blob.get_int("protocol_shear_steps"));
     protocol_->restore(s);
     contact_->restore(blob);
+  }
+
+  // The protocol's promises, measured (issue 4): consolidation stopped at the target stress, the
+  // relaxed plate balances P x length x thickness on the bottom bar, and keeps it during shear.
+  std::vector<CheckResult> finish(const State& /*state*/) override {
+    const FaultProtocol::Record& r = protocol_->record();
+    const ProtocolParams& q = protocol_->params();
+    const double force = q.normal_load * p_.geometry.plate_width * p_.geometry.thickness;
+    std::vector<CheckResult> out;
+    out.push_back({"normal stress on the top bar when consolidation ended", "Pa", r.consolidation_stress,
+                   q.consolidation_stress > 0.0 ? q.consolidation_stress : q.normal_load, 0.01});
+    out.push_back({"push of the plate on the bottom bar after relaxation", "N", r.relaxed_load, force, 0.01});
+    if (r.shear_steps > 0) {
+      const double n = static_cast<double>(r.shear_steps);
+      out.push_back({"mean push of the plate on the bottom bar during shear", "N", r.shear_load_sum / n, force, 0.01});
+      out.push_back({"mean applied force on the bottom bar during shear", "N", r.shear_applied_sum / n, force, 1e-12});
+    }
+    return out;
   }
 
   const FaultGougeModel& meta() const { return meta_; }
@@ -227,6 +255,7 @@ class FaultGougeCase final : public Case {
   std::unique_ptr<ContactModel> contact_;
   std::unique_ptr<FaultProtocol> protocol_;
   StableStep stable_;
+  const State* state_ = nullptr;  // the run's state (set by start), for the contact restart data
 };
 
 }  // namespace

@@ -1,0 +1,164 @@
+// End-to-end runs of the tiny fault-gouge preset (examples/tiny.toml): the loading protocol does
+// what it promises (consolidation stops at the target stress, the bottom bar's load balances
+// P x length x thickness after relaxation, the top bar shears at V exactly, the bottom bar keeps
+// P), every recorded dataset is present with one length and readable by h5py, a snapshot is
+// readable by meshio, and a run killed after a checkpoint and resumed gives the same time series,
+// bit for bit, as an uninterrupted run.
+#include <gtest/gtest.h>
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+#include <thread>
+
+#include "gouge/io/hdf5_file.hpp"
+
+namespace {
+
+namespace fs = std::filesystem;
+using namespace gouge;
+
+const std::string tiny = std::string(GOUGE_SOURCE_DIR) + "/examples/tiny.toml";
+
+fs::path scratch(const std::string& name) {
+  const fs::path p = fs::temp_directory_path() / ("gouge_tiny_" + name + "_" + std::to_string(::getpid()));
+  fs::remove_all(p);
+  return p;
+}
+
+int run(const std::string& args) {
+  const std::string cmd = std::string(GOUGE_BINARY) + " " + args + " > /dev/null 2>&1";
+  const int st = std::system(cmd.c_str());
+  return WIFEXITED(st) ? WEXITSTATUS(st) : -1;
+}
+
+// One uninterrupted tiny run shared by the tests of this file.
+const fs::path& reference_run() {
+  static const fs::path dir = [] {
+    const fs::path d = scratch("reference");
+    EXPECT_EQ(run("run " + tiny + " -o " + d.string() + " --threads 1 --set output.snapshot_every=20000"), 0);
+    return d;
+  }();
+  return dir;
+}
+
+// One run (about 110,000 steps) checked for the protocol, the files and the snapshots.
+TEST(FaultTiny, ProtocolHoldsTheLoadsAndFilesAreReadable) {
+  const H5File f = H5File::open_read((reference_run() / "timeseries.h5").string());
+  const double p = f.double_attribute("normal_load");
+  const double length = f.double_attribute("bar_length");
+  const double t = f.double_attribute("thickness");
+  const double v = f.double_attribute("shear_velocity");
+  const auto phase = read_int64s(f, "phase");
+  const auto load = read_doubles(f, "bottom_bar_load");
+  const auto x = read_doubles(f, "top_bar_x");
+  const auto time = read_doubles(f, "time");
+  ASSERT_GT(phase.size(), 10u);
+  std::size_t first_shear = 0;
+  for (std::size_t i = 0; i < phase.size(); ++i) {
+    if (phase[i] == 3 && first_shear == 0) first_shear = i;
+  }
+  ASSERT_GT(first_shear, 0u);
+  // The run's own closing checks (run_summary.json): consolidation stopped within 1% of the target
+  // stress, and the relaxed plate pushes on the bottom bar with P x length x thickness within 1%.
+  std::ifstream js(reference_run() / "run_summary.json");
+  std::stringstream text;
+  text << js.rdbuf();
+  std::printf("%s\n", text.str().c_str());
+  EXPECT_NE(text.str().find("consolidation ended"), std::string::npos);
+  EXPECT_EQ(text.str().find("\"passed\": false"), std::string::npos) << text.str();
+  const double force = p * length * t;
+  std::printf("bottom bar load at the start of shear: measured %.6g N, expected %.6g N\n", -load[first_shear], force);
+  EXPECT_NEAR(-load[first_shear], force, 0.01 * force);
+  // Shear: the top bar moves at V exactly; the bottom bar keeps P on average.
+  double mean = 0.0;
+  std::size_t n = 0;
+  for (std::size_t i = first_shear + 1; i < phase.size(); ++i) {
+    const double speed = (x[i] - x[i - 1]) / (time[i] - time[i - 1]);
+    EXPECT_NEAR(speed, v, 1e-9 * v) << "record " << i;
+    mean += -load[i];
+    ++n;
+  }
+  mean /= static_cast<double>(n);
+  std::printf("top bar speed in shear: expected %.6g m/s; mean bottom bar load %.6g N, expected %.6g N\n", v, mean,
+              force);
+  EXPECT_NEAR(mean, force, 0.01 * force);
+
+  // Every recorded dataset is present with one length and readable by h5py; the snapshots by meshio.
+  const fs::path& d = reference_run();
+  const std::string h5 = std::string(GOUGE_PYTHON) +
+                         " -c \"import h5py,sys; f=h5py.File(sys.argv[1],'r'); "
+                         "need=['time','step','phase','friction_top','friction_bottom','shear_force_top',"
+                         "'normal_force_top','shear_force_bottom','normal_force_bottom','kinetic_energy',"
+                         "'kinetic_energy_grain','kinetic_energy_plate','kinetic_energy_foam','kinetic_energy_bar',"
+                         "'strain_energy','energy_residual','gouge_thickness','sensor_top_x','sensor_top_y',"
+                         "'sensor_bottom_x','sensor_bottom_y']; missing=[k for k in need if k not in f]; "
+                         "assert not missing, missing; n={f[k].shape[0] for k in f if not k.startswith('_')}; "
+                         "assert len(n)==1, n; assert f['sensor_top_x'].shape[1]==int(f.attrs['sensors_per_row']); "
+                         "print('h5py ok', n)\" " +
+                         (d / "timeseries.h5").string();
+  EXPECT_EQ(std::system(h5.c_str()), 0);
+  const std::string mesh = std::string(GOUGE_PYTHON) +
+                           " -c \"import meshio,sys,glob; fs=sorted(glob.glob(sys.argv[1]+'/snapshots/*.vtu')); "
+                           "assert len(fs)>=2, fs; m=meshio.read(fs[-1]); s=m.cell_data['sigma_1'][0]; "
+                           "assert s.max()>0; print('meshio ok', len(fs), len(m.points), s.max())\" " +
+                           d.string();
+  EXPECT_EQ(std::system(mesh.c_str()), 0);
+}
+
+TEST(FaultTiny, KilledAndResumedRunIsBitIdentical) {
+  const fs::path d = scratch("resumed");
+  const pid_t pid = fork();
+  ASSERT_GE(pid, 0);
+  if (pid == 0) {
+    const std::string out = d.string();
+    execl(GOUGE_BINARY, GOUGE_BINARY, "run", tiny.c_str(), "-o", out.c_str(), "--threads", "1", "--set",
+          "output.checkpoint_every=30000", "--set", "output.snapshot_every=20000", static_cast<char*>(nullptr));
+    _exit(127);
+  }
+  // Kill it hard once the second checkpoint is written (so that it has recorded beyond the first).
+  const auto start = std::chrono::steady_clock::now();
+  bool killed = false;
+  while (!killed) {
+    int status = 0;
+    if (waitpid(pid, &status, WNOHANG) == pid) break;  // finished before we could kill it
+    if (fs::exists(d / "checkpoint.h5")) {
+      const H5File cp = H5File::open_read((d / "checkpoint.h5").string());
+      if (cp.int_attribute("step") >= 60000) {
+        kill(pid, SIGKILL);
+        waitpid(pid, &status, 0);
+        killed = true;
+      }
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    ASSERT_LT(std::chrono::steady_clock::now() - start, std::chrono::minutes(10));
+  }
+  ASSERT_TRUE(killed) << "the run finished before it could be interrupted";
+  ASSERT_EQ(run("run --resume " + d.string() + " --threads 1"), 0);
+  const H5File a = H5File::open_read((reference_run() / "timeseries.h5").string());
+  const H5File b = H5File::open_read((d / "timeseries.h5").string());
+  std::size_t compared = 0;
+  for (const std::string& name : a.dataset_names()) {
+    if (name.front() == '_') continue;
+    const auto x = read_double_array(a, name);
+    const auto y = read_double_array(b, name);
+    ASSERT_EQ(x.dims, y.dims) << name;
+    for (std::size_t i = 0; i < x.data.size(); ++i) {
+      ASSERT_EQ(x.data[i], y.data[i]) << name << " element " << i;
+    }
+    ++compared;
+  }
+  std::printf("compared %zu datasets of %zu rows bit for bit\n", compared,
+              read_double_array(a, "time").data.size());
+  EXPECT_GT(compared, 20u);
+  fs::remove_all(d);
+}
+
+}  // namespace

@@ -98,6 +98,10 @@ TEST(ContactModel, SlidingFrictionOpposesTheSlipAtTheCap) {
   for (const ContactPoint& c : contact.contact_points()) EXPECT_NEAR(c.tangential_force, 0.2 * fn, 1e-9);
   EXPECT_NEAR(a.fx[0] + a.fx[1] + a.fx[2], -3.0 * 0.2 * fn, 1e-9);
   EXPECT_NEAR(a.fx[3] + a.fx[4] + a.fx[5], 3.0 * 0.2 * fn, 1e-9);
+  // The work of a step is f (v^{n-1/2} + v^{n+1/2}) dt / 2: half now, half at the next call.
+  EXPECT_NEAR(contact.dissipated_last_step(), 0.5 * 3.0 * 0.2 * fn * 1.0 * dt, 1e-9);
+  a.zero_forces();
+  contact.evaluate(a.view(), dt);
   EXPECT_NEAR(contact.dissipated_last_step(), 3.0 * 0.2 * fn * 1.0 * dt, 1e-9);
 }
 

@@ -2,6 +2,8 @@
 // placement of a body mesh, materials, and the centre-of-mass kinematics of a body.
 #pragma once
 
+#include <omp.h>
+
 #include <cmath>
 #include <numbers>
 #include <vector>
@@ -12,6 +14,20 @@
 #include "gouge/solver/state.hpp"
 
 namespace gouge::contact_test {
+
+// Runs the enclosing scope on one OpenMP thread: the verification models are small, and on a
+// loaded machine the parallel regions of the element and update loops would cost more than they
+// save. Restores the previous setting.
+class SerialScope {
+ public:
+  SerialScope() : saved_(omp_get_max_threads()) { omp_set_num_threads(1); }
+  ~SerialScope() { omp_set_num_threads(saved_); }
+  SerialScope(const SerialScope&) = delete;
+  SerialScope& operator=(const SerialScope&) = delete;
+
+ private:
+  int saved_;
+};
 
 // A disk of the given radius centred at the origin, meshed by `rings` concentric rings of nodes
 // (ring k has 6k nodes at radius k R / rings; the centre is node 0), the rings joined by

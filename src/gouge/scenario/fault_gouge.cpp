@@ -165,7 +165,7 @@ FaultGougeModel build_fault_gouge(const FaultGougeGeometry& g, const FaultGougeM
 
   GmshMeshOptions opts;
   opts.size_fields.push_back(
-      {{"face"}, g.face_element, g.far_element, 2.0 * g.tooth_diameter, g.refine_distance});
+      {{"face"}, g.face_element, g.far_element, 0.5 * g.tooth_diameter, g.refine_distance});
   std::vector<Vec2> bottom_points, top_points;
   for (double x : out.sensor_x) {
     bottom_points.push_back({x, 0.0});

@@ -37,7 +37,7 @@ struct FaultGougeGeometry {
   int sensors_per_row = 143;
   double face_element = 1.0e-3;    // plate element size at the teeth (sub-triangle edges half of it)
   double far_element = 10e-3;      // plate element size far from the face
-  double refine_distance = 30e-3;  // distance from the face over which the plate coarsens
+  double refine_distance = 10e-3;  // distance from the face over which the plate coarsens
   double thickness = 1e-3;         // out of plane
 };
 

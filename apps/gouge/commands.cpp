@@ -360,8 +360,9 @@ int command_run(const RunOptions& o) {
     ok = ok && r.passed();
   }
   write_summary_json(dir / "run_summary.json", *c, checks, progress.elapsed_s(), state.step);
-  logger()->info("results in {}/: timeseries.h5 (time series), run_summary.json (checks), config.toml, log.txt{}",
-                 dir.string(), c->snapshot_every > 0 ? ", fields.pvd (snapshots for ParaView)" : "");
+  logger()->info(
+      "results in {}/: timeseries.h5 (time series), run_summary.json (checks), config.toml, log.txt{}",
+      dir.string(), c->snapshot_every > 0 ? ", fields.pvd (snapshots for ParaView)" : "");
   close_log_files();
   return ok ? 0 : 3;
 }

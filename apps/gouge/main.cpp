@@ -30,16 +30,18 @@ int main(int argc, char** argv) {
   auto* run = app.add_subcommand("run", "Run a simulation and write its results to a run directory");
   auto* run_config =
       run->add_option("config", run_opts.config_path, "configuration file (TOML)")->check(CLI::ExistingFile);
-  auto* run_output = run->add_option("-o,--output", run_opts.output_dir, "run directory to create (results go there)");
-  auto* run_resume =
-      run->add_option("--resume", run_opts.resume_dir, "continue the run in this directory from its checkpoint.h5")
-          ->check(CLI::ExistingDirectory);
+  auto* run_output =
+      run->add_option("-o,--output", run_opts.output_dir, "run directory to create (results go there)");
+  auto* run_resume = run->add_option("--resume", run_opts.resume_dir,
+                                     "continue the run in this directory from its checkpoint.h5")
+                         ->check(CLI::ExistingDirectory);
   run_resume->excludes(run_config)->excludes(run_output);
   run_config->needs(run_output);
   run_output->needs(run_config);
   run->add_option("--set", run_opts.overrides, "override a configuration key: --set section.key=value");
   run->add_flag("--overwrite", run_opts.overwrite, "replace the run directory if it exists");
-  info->add_option("--threads", info_opts.threads, "number of OpenMP threads for the timing (default: all cores)")
+  info->add_option("--threads", info_opts.threads,
+                   "number of OpenMP threads for the timing (default: all cores)")
       ->check(CLI::Range(1, 1024));
   run->add_option("--threads", run_opts.threads, "number of OpenMP threads (default: all cores)")
       ->check(CLI::Range(1, 1024));

@@ -75,7 +75,8 @@ TEST(FaultTiny, ProtocolHoldsTheLoadsAndFilesAreReadable) {
   EXPECT_NE(text.str().find("consolidation ended"), std::string::npos);
   EXPECT_EQ(text.str().find("\"passed\": false"), std::string::npos) << text.str();
   const double force = p * length * t;
-  std::printf("bottom bar load at the start of shear: measured %.6g N, expected %.6g N\n", -load[first_shear], force);
+  std::printf("bottom bar load at the start of shear: measured %.6g N, expected %.6g N\n", -load[first_shear],
+              force);
   EXPECT_NEAR(-load[first_shear], force, 0.01 * force);
   // Shear: the top bar moves at V exactly; the bottom bar keeps P on average.
   double mean = 0.0;
@@ -87,29 +88,31 @@ TEST(FaultTiny, ProtocolHoldsTheLoadsAndFilesAreReadable) {
     ++n;
   }
   mean /= static_cast<double>(n);
-  std::printf("top bar speed in shear: expected %.6g m/s; mean bottom bar load %.6g N, expected %.6g N\n", v, mean,
-              force);
+  std::printf("top bar speed in shear: expected %.6g m/s; mean bottom bar load %.6g N, expected %.6g N\n", v,
+              mean, force);
   EXPECT_NEAR(mean, force, 0.01 * force);
 
   // Every recorded dataset is present with one length and readable by h5py; the snapshots by meshio.
   const fs::path& d = reference_run();
-  const std::string h5 = std::string(GOUGE_PYTHON) +
-                         " -c \"import h5py,sys; f=h5py.File(sys.argv[1],'r'); "
-                         "need=['time','step','phase','friction_top','friction_bottom','shear_force_top',"
-                         "'normal_force_top','shear_force_bottom','normal_force_bottom','kinetic_energy',"
-                         "'kinetic_energy_grain','kinetic_energy_plate','kinetic_energy_foam','kinetic_energy_bar',"
-                         "'strain_energy','energy_residual','gouge_thickness','sensor_top_x','sensor_top_y',"
-                         "'sensor_bottom_x','sensor_bottom_y']; missing=[k for k in need if k not in f]; "
-                         "assert not missing, missing; n={f[k].shape[0] for k in f if not k.startswith('_')}; "
-                         "assert len(n)==1, n; assert f['sensor_top_x'].shape[1]==int(f.attrs['sensors_per_row']); "
-                         "print('h5py ok', n)\" " +
-                         (d / "timeseries.h5").string();
+  const std::string h5 =
+      std::string(GOUGE_PYTHON) +
+      " -c \"import h5py,sys; f=h5py.File(sys.argv[1],'r'); "
+      "need=['time','step','phase','friction_top','friction_bottom','shear_force_top',"
+      "'normal_force_top','shear_force_bottom','normal_force_bottom','kinetic_energy',"
+      "'kinetic_energy_grain','kinetic_energy_plate','kinetic_energy_foam','kinetic_energy_bar',"
+      "'strain_energy','energy_residual','gouge_thickness','sensor_top_x','sensor_top_y',"
+      "'sensor_bottom_x','sensor_bottom_y']; missing=[k for k in need if k not in f]; "
+      "assert not missing, missing; n={f[k].shape[0] for k in f if not k.startswith('_')}; "
+      "assert len(n)==1, n; assert f['sensor_top_x'].shape[1]==int(f.attrs['sensors_per_row']); "
+      "print('h5py ok', n)\" " +
+      (d / "timeseries.h5").string();
   EXPECT_EQ(std::system(h5.c_str()), 0);
-  const std::string mesh = std::string(GOUGE_PYTHON) +
-                           " -c \"import meshio,sys,glob; fs=sorted(glob.glob(sys.argv[1]+'/snapshots/*.vtu')); "
-                           "assert len(fs)>=2, fs; m=meshio.read(fs[-1]); s=m.cell_data['sigma_1'][0]; "
-                           "assert s.max()>0; print('meshio ok', len(fs), len(m.points), s.max())\" " +
-                           d.string();
+  const std::string mesh =
+      std::string(GOUGE_PYTHON) +
+      " -c \"import meshio,sys,glob; fs=sorted(glob.glob(sys.argv[1]+'/snapshots/*.vtu')); "
+      "assert len(fs)>=2, fs; m=meshio.read(fs[-1]); s=m.cell_data['sigma_1'][0]; "
+      "assert s.max()>0; print('meshio ok', len(fs), len(m.points), s.max())\" " +
+      d.string();
   EXPECT_EQ(std::system(mesh.c_str()), 0);
 }
 
@@ -120,7 +123,8 @@ TEST(FaultTiny, KilledAndResumedRunIsBitIdentical) {
   if (pid == 0) {
     const std::string out = d.string();
     execl(GOUGE_BINARY, GOUGE_BINARY, "run", tiny.c_str(), "-o", out.c_str(), "--threads", "1", "--set",
-          "output.checkpoint_every=30000", "--set", "output.snapshot_every=20000", static_cast<char*>(nullptr));
+          "output.checkpoint_every=30000", "--set", "output.snapshot_every=20000",
+          static_cast<char*>(nullptr));
     _exit(127);
   }
   // Kill it hard once the second checkpoint is written (so that it has recorded beyond the first).

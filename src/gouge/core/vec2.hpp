@@ -27,17 +27,35 @@ struct Vec2 {
   }
 };
 
-constexpr Vec2 operator+(Vec2 a, Vec2 b) { return {a.x + b.x, a.y + b.y}; }
-constexpr Vec2 operator-(Vec2 a, Vec2 b) { return {a.x - b.x, a.y - b.y}; }
-constexpr Vec2 operator-(Vec2 a) { return {-a.x, -a.y}; }
-constexpr Vec2 operator*(double s, Vec2 a) { return {s * a.x, s * a.y}; }
-constexpr Vec2 operator*(Vec2 a, double s) { return {s * a.x, s * a.y}; }
-constexpr double dot(Vec2 a, Vec2 b) { return a.x * b.x + a.y * b.y; }
+constexpr Vec2 operator+(Vec2 a, Vec2 b) {
+  return {a.x + b.x, a.y + b.y};
+}
+constexpr Vec2 operator-(Vec2 a, Vec2 b) {
+  return {a.x - b.x, a.y - b.y};
+}
+constexpr Vec2 operator-(Vec2 a) {
+  return {-a.x, -a.y};
+}
+constexpr Vec2 operator*(double s, Vec2 a) {
+  return {s * a.x, s * a.y};
+}
+constexpr Vec2 operator*(Vec2 a, double s) {
+  return {s * a.x, s * a.y};
+}
+constexpr double dot(Vec2 a, Vec2 b) {
+  return a.x * b.x + a.y * b.y;
+}
 // z-component of the 3D cross product a x b.
-constexpr double cross(Vec2 a, Vec2 b) { return a.x * b.y - a.y * b.x; }
+constexpr double cross(Vec2 a, Vec2 b) {
+  return a.x * b.y - a.y * b.x;
+}
 // a rotated by +90 degrees.
-constexpr Vec2 perp(Vec2 a) { return {-a.y, a.x}; }
-inline double norm(Vec2 a) { return std::sqrt(dot(a, a)); }
+constexpr Vec2 perp(Vec2 a) {
+  return {-a.y, a.x};
+}
+inline double norm(Vec2 a) {
+  return std::sqrt(dot(a, a));
+}
 
 // 2x2 matrix [[xx, xy], [yx, yy]].
 struct Mat2 {
@@ -58,15 +76,25 @@ constexpr Mat2 operator+(const Mat2& a, const Mat2& b) {
 constexpr Mat2 operator-(const Mat2& a, const Mat2& b) {
   return {a.xx - b.xx, a.xy - b.xy, a.yx - b.yx, a.yy - b.yy};
 }
-constexpr Mat2 operator*(double s, const Mat2& a) { return {s * a.xx, s * a.xy, s * a.yx, s * a.yy}; }
+constexpr Mat2 operator*(double s, const Mat2& a) {
+  return {s * a.xx, s * a.xy, s * a.yx, s * a.yy};
+}
 constexpr Mat2 operator*(const Mat2& a, const Mat2& b) {
   return {a.xx * b.xx + a.xy * b.yx, a.xx * b.xy + a.xy * b.yy, a.yx * b.xx + a.yy * b.yx,
           a.yx * b.xy + a.yy * b.yy};
 }
-constexpr Vec2 operator*(const Mat2& a, Vec2 v) { return {a.xx * v.x + a.xy * v.y, a.yx * v.x + a.yy * v.y}; }
-constexpr Mat2 transpose(const Mat2& a) { return {a.xx, a.yx, a.xy, a.yy}; }
-constexpr double det(const Mat2& a) { return a.xx * a.yy - a.xy * a.yx; }
-constexpr double trace(const Mat2& a) { return a.xx + a.yy; }
+constexpr Vec2 operator*(const Mat2& a, Vec2 v) {
+  return {a.xx * v.x + a.xy * v.y, a.yx * v.x + a.yy * v.y};
+}
+constexpr Mat2 transpose(const Mat2& a) {
+  return {a.xx, a.yx, a.xy, a.yy};
+}
+constexpr double det(const Mat2& a) {
+  return a.xx * a.yy - a.xy * a.yx;
+}
+constexpr double trace(const Mat2& a) {
+  return a.xx + a.yy;
+}
 // Inverse; the caller guarantees det(a) != 0.
 constexpr Mat2 inverse(const Mat2& a) {
   const double inv = 1.0 / det(a);

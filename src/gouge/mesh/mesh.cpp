@@ -11,11 +11,16 @@ namespace gouge {
 
 const char* body_kind_name(BodyKind kind) {
   switch (kind) {
-    case BodyKind::grain: return "grain";
-    case BodyKind::plate: return "plate";
-    case BodyKind::foam: return "foam";
-    case BodyKind::bar: return "bar";
-    case BodyKind::block: return "block";
+    case BodyKind::grain:
+      return "grain";
+    case BodyKind::plate:
+      return "plate";
+    case BodyKind::foam:
+      return "foam";
+    case BodyKind::bar:
+      return "bar";
+    case BodyKind::block:
+      return "block";
   }
   return "?";
 }
@@ -59,7 +64,8 @@ Index Mesh::add_body(const std::string& name, BodyKind kind, Index material, con
   for (const auto& [set, nodes] : body.node_sets) {
     auto& out = node_sets[name + "." + set];
     for (Index n : nodes) {
-      if (n >= body.nodes.size()) fail("mesh: node set '{}.{}' names node {} of {}", name, set, n, body.nodes.size());
+      if (n >= body.nodes.size())
+        fail("mesh: node set '{}.{}' names node {} of {}", name, set, n, body.nodes.size());
       out.push_back(n + base);
     }
   }
@@ -192,19 +198,19 @@ void check_triangle(const Mesh& m, const Body& b, const char* what, Index elemen
                     Index c) {
   const Vec2 pa = m.reference(a), pb = m.reference(bb), pc = m.reference(c);
   const double area = signed_area(pa, pb, pc);
-  const double longest =
-      std::max({dot(pb - pa, pb - pa), dot(pc - pb, pc - pb), dot(pa - pc, pa - pc)});
+  const double longest = std::max({dot(pb - pa, pb - pa), dot(pc - pb, pc - pb), dot(pa - pc, pa - pc)});
   if (!(std::isfinite(area) && std::isfinite(longest))) {
     fail("mesh: body '{}': {} {} has non-finite node coordinates", b.name, what, element);
   }
   if (std::abs(area) <= 1e-10 * longest) {
-    fail("mesh: body '{}': {} {} (nodes {}, {}, {}) is degenerate (area {:.3e} m^2)", b.name, what,
-         element, a, bb, c, area);
+    fail("mesh: body '{}': {} {} (nodes {}, {}, {}) is degenerate (area {:.3e} m^2)", b.name, what, element,
+         a, bb, c, area);
   }
   if (area < 0.0) {
-    fail("mesh: body '{}': {} {} (nodes {}, {}, {}) is clockwise (signed area {:.3e} m^2); elements "
-         "must be counter-clockwise",
-         b.name, what, element, a, bb, c, area);
+    fail(
+        "mesh: body '{}': {} {} (nodes {}, {}, {}) is clockwise (signed area {:.3e} m^2); elements "
+        "must be counter-clockwise",
+        b.name, what, element, a, bb, c, area);
   }
 }
 
@@ -221,7 +227,8 @@ void validate_mesh(const Mesh& m) {
 
   for (const Body& b : m.bodies) {
     if (b.node_begin >= b.node_end) fail("mesh: body '{}' has no nodes", b.name);
-    if (b.tri3_begin == b.tri3_end && b.tri6_begin == b.tri6_end) fail("mesh: body '{}' has no elements", b.name);
+    if (b.tri3_begin == b.tri3_end && b.tri6_begin == b.tri6_end)
+      fail("mesh: body '{}' has no elements", b.name);
     auto in_body = [&](Index node) { return node >= b.node_begin && node < b.node_end; };
 
     std::vector<std::array<Index, 3>> keys3;
@@ -229,8 +236,8 @@ void validate_mesh(const Mesh& m) {
       const Tri3& t = m.tri3[e];
       for (Index v : t) {
         if (!in_body(v)) {
-          fail("mesh: body '{}': 3-node element {} names node {}, outside the body's nodes [{}, {})", b.name, e,
-               v, b.node_begin, b.node_end);
+          fail("mesh: body '{}': 3-node element {} names node {}, outside the body's nodes [{}, {})", b.name,
+               e, v, b.node_begin, b.node_end);
         }
       }
       if (t[0] == t[1] || t[1] == t[2] || t[0] == t[2]) {
@@ -249,8 +256,8 @@ void validate_mesh(const Mesh& m) {
       const Tri6& t = m.tri6[e];
       for (Index v : t) {
         if (!in_body(v)) {
-          fail("mesh: body '{}': composite element {} names node {}, outside the body's nodes [{}, {})", b.name,
-               e, v, b.node_begin, b.node_end);
+          fail("mesh: body '{}': composite element {} names node {}, outside the body's nodes [{}, {})",
+               b.name, e, v, b.node_begin, b.node_end);
         }
       }
       std::array<Index, 6> k = t;

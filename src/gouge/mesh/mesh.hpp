@@ -59,7 +59,7 @@ struct Body {
 // a->b, so (y_b - y_a, x_a - x_b) is the outward normal scaled by the edge length.
 struct BoundaryEdge {
   Index a = 0, b = 0;
-  Index triangle = 0;     // index into Mesh::triangles
+  Index triangle = 0;      // index into Mesh::triangles
   std::uint8_t local = 0;  // edge `local` of the triangle joins its vertices local and (local+1)%3
 };
 
@@ -74,7 +74,7 @@ class Mesh {
   bool finalized() const { return finalized_; }
 
   Index node_count() const { return static_cast<Index>(x0.size()); }
-  Index body_index(const std::string& name) const;  // throws if unknown
+  Index body_index(const std::string& name) const;                    // throws if unknown
   const std::vector<Index>& node_set(const std::string& name) const;  // throws if unknown
   const std::vector<Index>& edge_set(const std::string& name) const;  // indices into boundary_edges
   Vec2 reference(Index node) const { return {x0[node], y0[node]}; }
@@ -106,6 +106,8 @@ class Mesh {
 void validate_mesh(const Mesh& mesh);
 
 // Signed area of the triangle (a, b, c): positive when counter-clockwise.
-inline double signed_area(Vec2 a, Vec2 b, Vec2 c) { return 0.5 * cross(b - a, c - a); }
+inline double signed_area(Vec2 a, Vec2 b, Vec2 c) {
+  return 0.5 * cross(b - a, c - a);
+}
 
 }  // namespace gouge

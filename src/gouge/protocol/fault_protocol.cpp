@@ -184,7 +184,13 @@ std::uint64_t FaultProtocol::estimated_steps(double dt, double consolidation_dis
 }
 
 FaultProtocol::Snapshot FaultProtocol::snapshot() const {
-  return {static_cast<int>(phase_), phase_start_, start_stress_, ke_peak_, ke_window_, window_step_, top_stress_,
+  return {static_cast<int>(phase_),
+          phase_start_,
+          start_stress_,
+          ke_peak_,
+          ke_window_,
+          window_step_,
+          top_stress_,
           record_};
 }
 

@@ -201,11 +201,18 @@ class FaultGougeCase final : public Case {
     const FaultProtocol::Snapshot s = protocol_->snapshot();
     blob.ints["protocol_phase"] = {s.phase};
     blob.ints["protocol_window_step"] = {static_cast<std::int64_t>(s.window_step)};
-    blob.doubles["protocol"] = {s.phase_start,         s.start_stress,          s.ke_peak,
-                                s.ke_window,           s.top_stress,            s.record.consolidation_stress,
-                                s.record.relaxed_load, s.record.shear_load_sum, s.record.shear_applied_sum};
+    blob.doubles["protocol"] = {s.phase_start,
+                                s.start_stress,
+                                s.ke_peak,
+                                s.ke_window,
+                                s.top_stress,
+                                s.record.consolidation_stress,
+                                s.record.relaxed_load,
+                                s.record.shear_load_sum,
+                                s.record.shear_applied_sum};
     blob.ints["protocol_shear_steps"] = {static_cast<std::int64_t>(s.record.shear_steps)};
-    const NodeView view{state_->x.data(), state_->y.data(), state_->vx.data(), state_->vy.data(), nullptr, nullptr};
+    const NodeView view{state_->x.data(),  state_->y.data(), state_->vx.data(),
+                        state_->vy.data(), nullptr,          nullptr};
     contact_->save(blob, &view);
   }
 
@@ -241,8 +248,10 @@ class FaultGougeCase final : public Case {
     out.push_back({"push of the plate on the bottom bar after relaxation", "N", r.relaxed_load, force, 0.01});
     if (r.shear_steps > 0) {
       const double n = static_cast<double>(r.shear_steps);
-      out.push_back({"mean push of the plate on the bottom bar during shear", "N", r.shear_load_sum / n, force, 0.01});
-      out.push_back({"mean applied force on the bottom bar during shear", "N", r.shear_applied_sum / n, force, 1e-12});
+      out.push_back(
+          {"mean push of the plate on the bottom bar during shear", "N", r.shear_load_sum / n, force, 0.01});
+      out.push_back(
+          {"mean applied force on the bottom bar during shear", "N", r.shear_applied_sum / n, force, 1e-12});
     }
     return out;
   }

@@ -62,7 +62,8 @@ Stepper::Stepper(const Model& model, State& state, double dt) : model_(model), s
     groups_.push_back(gs);
   }
   node_kind_.resize(n);
-  for (Index i = 0; i < n; ++i) node_kind_[i] = static_cast<std::uint8_t>(model.mesh.bodies[model.mesh.node_body[i]].kind);
+  for (Index i = 0; i < n; ++i)
+    node_kind_[i] = static_cast<std::uint8_t>(model.mesh.bodies[model.mesh.node_body[i]].kind);
   load_factor_nodal_.assign(model.nodal_forces.size(), 1.0);
   load_factor_edge_.assign(model.edge_loads.size(), 1.0);
 }
@@ -372,7 +373,8 @@ void Stepper::save(Blob& b) const {
 void Stepper::restore(const Blob& b) {
   auto copy = [&](const char* name, std::vector<double>& to) {
     const auto& from = b.get_doubles(name);
-    if (from.size() != to.size()) fail("checkpoint: '{}' has {} values, the model needs {}", name, from.size(), to.size());
+    if (from.size() != to.size())
+      fail("checkpoint: '{}' has {} values, the model needs {}", name, from.size(), to.size());
     to = from;
   };
   if (b.get_double("stepper_dt") != dt_) {

@@ -2,8 +2,8 @@
 
 #include <fmt/format.h>
 #include <algorithm>
-#include <cstdint>
 #include <cmath>
+#include <cstdint>
 #include <vector>
 
 #include "gouge/contact/contact_law.hpp"
@@ -67,7 +67,8 @@ StableStep contact_stable_time_step(const Model& model, const ContactParams& par
   // as the loading bars with the plate faces they carry) do not integrate their own springs.
   std::vector<std::uint8_t> driven(mesh.node_count(), 0);
   for (const VelocityConstraint& c : model.constraints) {
-    for (Index v : c.nodes) driven[v] |= static_cast<std::uint8_t>((c.constrain_x ? 1 : 0) | (c.constrain_y ? 2 : 0));
+    for (Index v : c.nodes)
+      driven[v] |= static_cast<std::uint8_t>((c.constrain_x ? 1 : 0) | (c.constrain_y ? 2 : 0));
   }
   for (const RigidGroup& g : model.rigid_groups) {
     for (Index v : g.nodes) driven[v] |= static_cast<std::uint8_t>((g.move_x ? 1 : 0) | (g.move_y ? 2 : 0));

@@ -3,7 +3,6 @@
 #include <fmt/format.h>
 #include <filesystem>
 #include <fstream>
-#include <regex>
 #include <sstream>
 
 #include "gouge/core/error.hpp"
@@ -113,14 +112,26 @@ void SnapshotWriter::resume(double time) {
   const std::string path = (std::filesystem::path(dir_) / (name_ + ".pvd")).string();
   std::ifstream f(path);
   if (!f) return;
-  const std::regex entry(R"re(<DataSet timestep="([^"]+)" part="0" file="([^"]+)" name="([^"]*)"/>)re");
+  // Lines written by write_index(): <DataSet timestep="T" part="0" file="F" name="N"/>
+  auto attribute = [](const std::string& line, const std::string& name, std::string& value) {
+    const std::string key = name + "=\"";
+    const auto start = line.find(key);
+    if (start == std::string::npos) return false;
+    const auto begin = start + key.size();
+    const auto end = line.find('"', begin);
+    if (end == std::string::npos) return false;
+    value = line.substr(begin, end - begin);
+    return true;
+  };
   std::string line;
   while (std::getline(f, line)) {
-    std::smatch m;
-    if (std::regex_search(line, m, entry)) {
-      const double t = std::stod(m[1].str());
-      if (t <= time) entries_.push_back({t, m[2].str(), m[3].str()});
+    std::string t, file, label;
+    if (line.find("<DataSet") == std::string::npos || !attribute(line, "timestep", t) ||
+        !attribute(line, "file", file) || !attribute(line, "name", label)) {
+      continue;
     }
+    const double when = std::stod(t);
+    if (when <= time) entries_.push_back({when, file, label});
   }
   write_index();
 }

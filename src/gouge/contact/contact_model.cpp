@@ -7,6 +7,7 @@
 #include <map>
 
 #include "gouge/contact/contact_law.hpp"
+#include "gouge/contact/proximity.hpp"
 #include "gouge/core/error.hpp"
 
 namespace gouge {
@@ -42,6 +43,10 @@ ContactModel::ContactModel(const Mesh& mesh, double thickness, const ContactPara
     history_[i].resize(points * history_slots);
   }
   frames_.resize(ct_.size());
+  contact_slot_.assign(mesh.node_count(), 0);
+  for (Index k = 0; k < ct_.contact_nodes.size(); ++k) contact_slot_[ct_.contact_nodes[k]] = k;
+  for (int k = 0; k < params_.points_per_edge; ++k)
+    point_s_[k] = target_point_parameter(k, params_.points_per_edge);
 }
 
 void ContactModel::set_friction(BodyKind a, BodyKind b, double mu) {
@@ -75,7 +80,6 @@ bool ContactModel::needs_rebuild(const double* x, const double* y) const {
 
 void ContactModel::rebuild(const double* x, const double* y) {
   broad_.find_pairs(ct_, x, y, skin_, pairs_);
-  build_adjacency();
   const std::size_t m = ct_.contact_nodes.size();
   x_build_.resize(m);
   y_build_.resize(m);
@@ -83,23 +87,60 @@ void ContactModel::rebuild(const double* x, const double* y) {
     x_build_[k] = x[ct_.contact_nodes[k]];
     y_build_[k] = y[ct_.contact_nodes[k]];
   }
+  build_adjacency();
   built_ = true;
   ++rebuilds_;
 }
 
+bool ContactModel::role_possible(Index target, Index contactor) const {
+  // Positions at the last build (x_build_, y_build_ by contact-node slot).
+  auto at = [&](Index node) {
+    const Index k = contact_slot_[node];
+    return Vec2{x_build_[k], y_build_[k]};
+  };
+  const Tri3& c = ct_.nodes[contactor];
+  const std::array<Vec2, 3> tri{at(c[0]), at(c[1]), at(c[2])};
+  const double x0 = std::min({tri[0].x, tri[1].x, tri[2].x}) - skin_,
+               x1 = std::max({tri[0].x, tri[1].x, tri[2].x}) + skin_;
+  const double y0 = std::min({tri[0].y, tri[1].y, tri[2].y}) - skin_,
+               y1 = std::max({tri[0].y, tri[1].y, tri[2].y}) + skin_;
+  const double reach = skin_ * skin_;
+  for (Index e = ct_.edge_begin[target]; e < ct_.edge_begin[target + 1]; ++e) {
+    const Vec2 a = at(ct_.edge_nodes[e][0]), b = at(ct_.edge_nodes[e][1]);
+    // Quick rejection by the bounding box of the triangle grown by the skin.
+    if (std::max(a.x, b.x) < x0 || std::min(a.x, b.x) > x1 || std::max(a.y, b.y) < y0 ||
+        std::min(a.y, b.y) > y1) {
+      continue;
+    }
+    if (segment_triangle_distance2(a, b, tri) < reach) return true;
+  }
+  return false;
+}
+
 void ContactModel::build_adjacency() {
+  // Keep the roles whose target edge came within the skin of the contactor triangle at the build:
+  // only those can give a contact before the next build (proximity.hpp).
   const Index n = ct_.size();
+  const std::size_t m = pairs_.size();
+  roles_.resize(m);
+#pragma omp parallel for schedule(static) if (m > parallel_threshold)
+  for (std::size_t k = 0; k < m; ++k) {
+    const CandidatePair& p = pairs_[k];
+    roles_[k] = static_cast<std::uint8_t>((role_possible(p.first, p.second) ? 1 : 0) |
+                                          (role_possible(p.second, p.first) ? 2 : 0));
+  }
   adjacency_begin_.assign(n + 1, 0);
-  for (const CandidatePair& p : pairs_) {
-    ++adjacency_begin_[p.first + 1];
-    ++adjacency_begin_[p.second + 1];
+  for (std::size_t k = 0; k < m; ++k) {
+    if (roles_[k] & 1) ++adjacency_begin_[pairs_[k].first + 1];
+    if (roles_[k] & 2) ++adjacency_begin_[pairs_[k].second + 1];
   }
   for (Index i = 0; i < n; ++i) adjacency_begin_[i + 1] += adjacency_begin_[i];
   adjacency_.resize(adjacency_begin_[n]);
   std::vector<Index> fill(adjacency_begin_.begin(), adjacency_begin_.end() - 1);
-  for (const CandidatePair& p : pairs_) {
-    adjacency_[fill[p.first]++] = {p.second, ct_.body[p.second]};
-    adjacency_[fill[p.second]++] = {p.first, ct_.body[p.first]};
+  for (std::size_t k = 0; k < m; ++k) {
+    const CandidatePair& p = pairs_[k];
+    if (roles_[k] & 1) adjacency_[fill[p.first]++] = {p.second, ct_.body[p.second]};
+    if (roles_[k] & 2) adjacency_[fill[p.second]++] = {p.first, ct_.body[p.first]};
   }
 #pragma omp parallel for schedule(dynamic, 256) if (n > parallel_threshold)
   for (Index i = 0; i < n; ++i) {
@@ -107,6 +148,13 @@ void ContactModel::build_adjacency() {
               [](const Candidate& u, const Candidate& v) {
                 return u.body != v.body ? u.body < v.body : u.triangle < v.triangle;
               });
+  }
+  // The triangles whose frames the narrow phase reads.
+  std::vector<std::uint8_t> used(n, 0);
+  for (const Candidate& c : adjacency_) used[c.triangle] = 1;
+  contactors_.clear();
+  for (Index i = 0; i < n; ++i) {
+    if (used[i]) contactors_.push_back(i);
   }
 }
 
@@ -120,10 +168,12 @@ void ContactModel::evaluate(const NodeView& view, double dt) {
   if (needs_rebuild(x, y)) rebuild(x, y);
   ++evaluations_;
 
-  // Contactor frames of this configuration.
+  // Frames of this configuration, for the triangles that are contactors of a candidate.
   const Index n = ct_.size();
-#pragma omp parallel for schedule(static) if (n > parallel_threshold)
-  for (Index i = 0; i < n; ++i) {
+  const Index nc = static_cast<Index>(contactors_.size());
+#pragma omp parallel for schedule(static) if (nc > parallel_threshold)
+  for (Index k = 0; k < nc; ++k) {
+    const Index i = contactors_[k];
     const Tri3& t = ct_.nodes[i];
     const double x0 = x[t[0]], y0 = y[t[0]];
     const double g11 = x[t[1]] - x0, g12 = x[t[2]] - x0;
@@ -151,12 +201,15 @@ void ContactModel::evaluate(const NodeView& view, double dt) {
   const int threads = omp_get_max_threads();
   records_.resize(static_cast<std::size_t>(threads));
   for (auto& r : records_) r.clear();
+  std::fill(history_count_[current_].begin(), history_count_[current_].end(), std::uint8_t{0});
   std::uint64_t overflows = 0;
 #pragma omp parallel reduction(+ : overflows) if (n > parallel_threshold / 4)
   {
     std::vector<ContactPoint>& out = records_[static_cast<std::size_t>(omp_get_thread_num())];
 #pragma omp for schedule(static)
-    for (Index t = 0; t < n; ++t) evaluate_target(t, view, dt, out, overflows);
+    for (Index t = 0; t < n; ++t) {
+      if (adjacency_begin_[t] != adjacency_begin_[t + 1]) evaluate_target(t, view, dt, out, overflows);
+    }
   }
   history_overflows_ += overflows;
 
@@ -194,6 +247,73 @@ double ContactModel::tangential_dissipation(const ContactPoint& p, const NodeVie
   return -0.5 * dt * dot(ft, vt - vc);
 }
 
+Index ContactModel::deepest_containing(const double* px, const double* py, int npoints, Index begin,
+                                       Index end, double* best, Index* best_c, bool& any) const {
+  double b[max_points_per_triangle];
+  Index bc[max_points_per_triangle];
+  for (int p = 0; p < npoints; ++p) {
+    b[p] = 0.0;
+    bc[p] = 0;
+  }
+  const Index body = adjacency_[begin].body;
+  Index h = begin;
+  for (; h < end && adjacency_[h].body == body; ++h) {
+    const Index c = adjacency_[h].triangle;
+    const Frame f = frames_[c];
+    for (int p = 0; p < npoints; ++p) {
+      const double dx = px[p] - f.x0, dy = py[p] - f.y0;
+      const double l1 = f.a * dx + f.b * dy;
+      const double l2 = f.c * dx + f.d * dy;
+      const double l0 = 1.0 - l1 - l2;
+      const double lmin = std::min(l0, std::min(l1, l2));
+      // Branch-free: almost every test fails.
+      const bool deeper = lmin > b[p];
+      bc[p] = deeper ? c : bc[p];
+      b[p] = deeper ? lmin : b[p];
+    }
+  }
+  for (int p = 0; p < npoints; ++p) {
+    best[p] = b[p];
+    best_c[p] = bc[p];
+    any |= b[p] > 0.0;
+  }
+  return h;
+}
+
+Index ContactModel::deepest_containing3(const double* px, const double* py, Index begin, Index end,
+                                        double* best, Index* best_c, bool& any) const {
+  // The three points in the lanes of one 4-wide vector (GCC/Clang vector extension; AVX2 with
+  // -march=x86-64-v3); lane 3 repeats point 0 and is ignored.
+  using v4d = double __attribute__((vector_size(32)));
+  using v4l = long long __attribute__((vector_size(32)));
+  const v4d lx = {px[0], px[1], px[2], px[0]}, ly = {py[0], py[1], py[2], py[0]};
+  v4d b = {0.0, 0.0, 0.0, 0.0};
+  v4l bc = {0, 0, 0, 0};
+  const Index body = adjacency_[begin].body;
+  Index h = begin;
+  for (; h < end && adjacency_[h].body == body; ++h) {
+    const Index c = adjacency_[h].triangle;
+    const Frame f = frames_[c];
+    const v4d dx = lx - f.x0, dy = ly - f.y0;
+    const v4d l1 = f.a * dx + f.b * dy;
+    const v4d l2 = f.c * dx + f.d * dy;
+    const v4d l0 = 1.0 - l1 - l2;
+    const v4d m12 = l1 < l2 ? l1 : l2;
+    const v4d lmin = l0 < m12 ? l0 : m12;
+    const v4l deeper = lmin > b;
+    const long long cc = c;
+    const v4l cv = {cc, cc, cc, cc};
+    bc = deeper ? cv : bc;
+    b = deeper ? lmin : b;
+  }
+  for (int p = 0; p < 3; ++p) {
+    best[p] = b[p];
+    best_c[p] = static_cast<Index>(bc[p]);
+    any |= b[p] > 0.0;
+  }
+  return h;
+}
+
 void ContactModel::evaluate_target(Index t, const NodeView& view, double dt, std::vector<ContactPoint>& out,
                                    std::uint64_t& overflows) {
   const double* x = view.x;
@@ -201,39 +321,35 @@ void ContactModel::evaluate_target(Index t, const NodeView& view, double dt, std
   const double* vx = view.vx;
   const double* vy = view.vy;
   const int ppe = params_.points_per_edge;
-  const Tri3& tn = ct_.nodes[t];
-  const std::uint8_t mask = ct_.boundary_mask[t];
-  const Index point_base = ct_.edge_begin[t] * static_cast<Index>(ppe);
-  const int npoints = static_cast<int>(ct_.edge_begin[t + 1] - ct_.edge_begin[t]) * ppe;
+  const Index first_edge = ct_.edge_begin[t];
+  const int edges = static_cast<int>(ct_.edge_begin[t + 1] - first_edge);
+  const Index point_base = first_edge * static_cast<Index>(ppe);
+  const int npoints = edges * ppe;
 
   const std::uint8_t* count_old = history_count_[current_ ^ 1].data();
   const History* hist_old = history_[current_ ^ 1].data();
   std::uint8_t* count_new = history_count_[current_].data();
   History* hist_new = history_[current_].data();
-  for (int p = 0; p < npoints; ++p) count_new[point_base + p] = 0;
-
   const Index adj_begin = adjacency_begin_[t], adj_end = adjacency_begin_[t + 1];
-  if (adj_begin == adj_end) return;
 
-  // The target points of this triangle.
-  double px[max_points_per_triangle], py[max_points_per_triangle], ps[max_points_per_triangle];
-  Index pa[max_points_per_triangle], pb[max_points_per_triangle];
-  double tributary[3];
-  {
-    int p = 0, slot = 0;
-    for (int e = 0; e < 3; ++e) {
-      if (!(mask & (1u << e))) continue;
-      const Index a = tn[e], b = tn[(e + 1) % 3];
-      tributary[slot] = std::hypot(x[b] - x[a], y[b] - y[a]) / ppe;
+  // The target points of this triangle, edge by edge.
+  double px[max_points_per_triangle], py[max_points_per_triangle];
+  if (edges == 1 && ppe == 3) {  // the common case, unrolled
+    const auto [a, b] = ct_.edge_nodes[first_edge];
+    const double xa = x[a], ya = y[a], xb = x[b], yb = y[b];
+    for (int k = 0; k < 3; ++k) {
+      const double s = point_s_[static_cast<std::size_t>(k)];
+      px[k] = (1.0 - s) * xa + s * xb;
+      py[k] = (1.0 - s) * ya + s * yb;
+    }
+  } else {
+    for (int e = 0, p = 0; e < edges; ++e) {
+      const auto [a, b] = ct_.edge_nodes[first_edge + static_cast<Index>(e)];
       for (int k = 0; k < ppe; ++k, ++p) {
-        const double s = target_point_parameter(k, ppe);
+        const double s = point_s_[static_cast<std::size_t>(k)];
         px[p] = (1.0 - s) * x[a] + s * x[b];
         py[p] = (1.0 - s) * y[a] + s * y[b];
-        ps[p] = s;
-        pa[p] = a;
-        pb[p] = b;
       }
-      ++slot;
     }
   }
 
@@ -246,25 +362,10 @@ void ContactModel::evaluate_target(Index t, const NodeView& view, double dt, std
   for (Index g = adj_begin; g < adj_end;) {
     // One contactor body: candidates [g, h).
     const Index body = adjacency_[g].body;
-    Index h = g;
-    for (int p = 0; p < npoints; ++p) best[p] = 0.0;
     bool any = false;
-    for (; h < adj_end && adjacency_[h].body == body; ++h) {
-      const Index c = adjacency_[h].triangle;
-      const Frame f = frames_[c];
-      for (int p = 0; p < npoints; ++p) {
-        const double dx = px[p] - f.x0, dy = py[p] - f.y0;
-        const double l1 = f.a * dx + f.b * dy;
-        const double l2 = f.c * dx + f.d * dy;
-        const double l0 = 1.0 - l1 - l2;
-        const double lmin = std::min(l0, std::min(l1, l2));
-        if (lmin > best[p]) {
-          best[p] = lmin;
-          best_c[p] = c;
-          any = true;
-        }
-      }
-    }
+    // The common case (one boundary edge with 3 points), vectorised.
+    const Index h = npoints == 3 ? deepest_containing3(px, py, g, adj_end, best, best_c, any)
+                                 : deepest_containing(px, py, npoints, g, adj_end, best, best_c, any);
     g = h;
     if (!any) continue;
 
@@ -287,8 +388,9 @@ void ContactModel::evaluate_target(Index t, const NodeView& view, double dt, std
       const Vec2 normal{edge.y / lc, -edge.x / lc};
       const double twice_area = 1.0 / (f.a * f.d - f.b * f.c);
       const double height = twice_area / lc;
-      const int slot = p / ppe;
-      const double area = tributary[slot];
+      const auto [a, b] = ct_.edge_nodes[first_edge + static_cast<Index>(p / ppe)];
+      const double ex = x[b] - x[a], ey = y[b] - y[a];
+      const double area = std::sqrt(ex * ex + ey * ey) / ppe;  // A = l_t / n_t
       const double fn = penalty_normal_force(area, penalty, lmin, th);
 
       // Friction history of (point, contactor body). The friction acts along its reference edge:
@@ -319,8 +421,7 @@ void ContactModel::evaluate_target(Index t, const NodeView& view, double dt, std
         break;
       }
       const Vec2 tangent = (1.0 / ref_length) * ref_edge;
-      const Index a = pa[p], b = pb[p];
-      const double s = ps[p];
+      const double s = point_s_[static_cast<std::size_t>(p % ppe)];
       const Vec2 vt{(1.0 - s) * vx[a] + s * vx[b], (1.0 - s) * vy[a] + s * vy[b]};
       const Vec2 vc{lambda[0] * vx[cn[0]] + lambda[1] * vx[cn[1]] + lambda[2] * vx[cn[2]],
                     lambda[0] * vy[cn[0]] + lambda[1] * vy[cn[1]] + lambda[2] * vy[cn[2]]};

@@ -113,6 +113,9 @@ class ContactModel final : public ForceContributor {
   std::uint64_t evaluations() const { return evaluations_; }
   std::uint64_t rebuilds() const { return rebuilds_; }
   std::size_t pair_count() const { return pairs_.size(); }
+  // (target, contactor) roles of the pairs that the narrow phase tests: those whose target edge was
+  // within the skin of the contactor triangle when the pairs were built.
+  std::size_t candidate_count() const { return adjacency_.size(); }
   std::size_t active_point_count() const;
   // Contacts that found every history slot of their target point taken (their slip restarts from
   // zero at the next step); expected to stay 0.
@@ -176,11 +179,15 @@ class ContactModel final : public ForceContributor {
   ContactTriangles ct_;
   BroadPhase broad_;
   std::vector<CandidatePair> pairs_;
+  std::vector<std::uint8_t> roles_;   // per pair: bit 0 first -> second possible, bit 1 the reverse
+  std::vector<Index> contact_slot_;   // per node: its index in ct_.contact_nodes
+  std::array<double, 16> point_s_{};  // s_k of the target points
   std::vector<Index> adjacency_begin_;
   std::vector<Candidate> adjacency_;
   std::vector<double> x_build_, y_build_;  // contact-node positions at the last build
-  std::vector<Frame> frames_;
-  std::vector<std::uint8_t> body_kind_;  // per body
+  std::vector<Frame> frames_;              // valid for the triangles in contactors_
+  std::vector<Index> contactors_;          // contact triangles that are a contactor of some candidate
+  std::vector<std::uint8_t> body_kind_;    // per body
   // Friction history, double-buffered: history_count_[i][p] slots of point p are valid in
   // history_[i][p * history_slots + j]. current_ selects the buffer written by the last evaluation.
   std::array<std::vector<std::uint8_t>, 2> history_count_;
@@ -194,6 +201,16 @@ class ContactModel final : public ForceContributor {
   bool restored_ = false;          // the next evaluation follows a restore
   double restored_pending_ = 0.0;  // late half of the frictional work of the step before the restore
   void build_adjacency();
+  // Largest lambda_min of each of the npoints target points over the candidates from
+  // adjacency_[begin] on that belong to its body, and which contactor gives it (best 0: inside
+  // none); `any` is set if a point is inside. Returns the end of that body's candidates (at most
+  // end). deepest_containing3: the same
+  // for the common case of 3 points, vectorised.
+  Index deepest_containing(const double* px, const double* py, int npoints, Index begin, Index end,
+                           double* best, Index* best_c, bool& any) const;
+  Index deepest_containing3(const double* px, const double* py, Index begin, Index end, double* best,
+                            Index* best_c, bool& any) const;
+  bool role_possible(Index target, Index contactor) const;
 };
 
 }  // namespace gouge

@@ -24,6 +24,10 @@ ContactTriangles build_contact_triangles(const Mesh& mesh) {
     const Index edges =
         static_cast<Index>(((mask[t] >> 0) & 1u) + ((mask[t] >> 1) & 1u) + ((mask[t] >> 2) & 1u));
     ct.edge_begin.push_back(ct.edge_begin.back() + edges);
+    for (int k = 0; k < 3; ++k) {
+      if (mask[t] & (1u << k))
+        ct.edge_nodes.push_back({mesh.triangles[t][k], mesh.triangles[t][(k + 1) % 3]});
+    }
     for (Index v : mesh.triangles[t]) seen[v] = 1;
   }
   for (Index v = 0; v < mesh.node_count(); ++v) {

@@ -4,6 +4,7 @@
 // target points. Structure of arrays, in ascending order of the triangle index.
 #pragma once
 
+#include <array>
 #include <cstdint>
 #include <vector>
 
@@ -20,6 +21,8 @@ struct ContactTriangles {
   // Boundary edges of contact triangles 0..i-1 (size() + 1 entries): the boundary edges of
   // triangle i are numbered edge_begin[i], ... in the order of their local index.
   std::vector<Index> edge_begin;
+  // The nodes (a, b) of those boundary edges, the body on the left of a -> b.
+  std::vector<std::array<Index, 2>> edge_nodes;
   // Every node of a contact triangle, ascending (the nodes the skin check watches).
   std::vector<Index> contact_nodes;
 

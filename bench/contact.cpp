@@ -7,7 +7,7 @@
 //                      in these steps), active points, pair rebuilds per 1,000 steps;
 //   BM_contact_only    one contact evaluation (skin check, narrow phase, scatter);
 //   BM_broad_phase/N   one rebuild of the candidate pairs for N = 1,000, 4,000 and 16,000 grains,
-//                      with us_per_grain (constant for a linear cost).
+//                      with time_per_grain (constant for a linear cost).
 // The packing: soft disks compacted under a pressure on the ceiling (an overdamped relaxation with
 // a cell list), the grains placed at the disks' centres with random orientations, then 3,000
 // damped FDEM steps under the 20 kPa load (printed: kinetic energy, contacts, rebuilds).
@@ -91,7 +91,7 @@ std::vector<Disk> disk_packing(int count, int rows, std::uint64_t seed, double& 
                j = next[static_cast<std::size_t>(j)]) {
             if (j <= i) continue;
             const Disk& q = d[static_cast<std::size_t>(j)];
-            const double ex = q.x - p.x, ey = q.y - p.y, dist = std::hypot(ex, ey);
+            const double ex = q.x - p.x, ey = q.y - p.y, dist = std::sqrt(ex * ex + ey * ey);
             const double overlap = p.r + q.r - dist;
             if (overlap <= 0.0 || dist == 0.0) continue;
             const double ux = ex / dist, uy = ey / dist;
@@ -313,8 +313,8 @@ void BM_broad_phase(benchmark::State& bs) {
     bp.find_pairs(ct, mesh.x0.data(), mesh.y0.data(), skin, pairs);
     benchmark::DoNotOptimize(pairs.data());
   }
-  bs.counters["us_per_grain"] =
-      benchmark::Counter(static_cast<double>(grains) * 1e-6,
+  bs.counters["time_per_grain"] =
+      benchmark::Counter(static_cast<double>(grains),
                          benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
   bs.counters["pairs_per_grain"] = static_cast<double>(pairs.size()) / grains;
 }

@@ -58,31 +58,71 @@ void compute_bounding_circles(const ContactTriangles& ct, const double* x, const
   }
 }
 
+std::uint32_t BroadPhase::Level::bucket(std::int32_t cx, std::int32_t cy) const {
+  if (nx > 0) {
+    if (cx < 0 || cy < 0 || cx >= nx || cy >= ny) return static_cast<std::uint32_t>(bucket_start.size() - 2);
+    // The longer side is the slow index, so that neighbouring cells are close in the array.
+    return nx >= ny ? static_cast<std::uint32_t>(cx) * static_cast<std::uint32_t>(ny) +
+                          static_cast<std::uint32_t>(cy)
+                    : static_cast<std::uint32_t>(cy) * static_cast<std::uint32_t>(nx) +
+                          static_cast<std::uint32_t>(cx);
+  }
+  return cell_hash(cx, cy) & mask;
+}
+
 void BroadPhase::bin(Level& level, double ox, double oy) {
   const std::size_t n = level.items.size();
   level.ix.resize(n);
   level.iy.resize(n);
-  std::uint32_t buckets = 16;
-  while (buckets < 2 * n) buckets <<= 1;
-  level.mask = buckets - 1;
-  level.bucket_start.assign(buckets + 1, 0);
-  std::vector<std::uint32_t> key(n);
+  std::int32_t max_x = 0, max_y = 0;
   for (std::size_t k = 0; k < n; ++k) {
     const Index i = level.items[k];
     level.ix[k] = cell_of(circles_.cx[i], ox, level.cell);
     level.iy[k] = cell_of(circles_.cy[i], oy, level.cell);
-    key[k] = cell_hash(level.ix[k], level.iy[k]) & level.mask;
+    max_x = std::max(max_x, level.ix[k]);
+    max_y = std::max(max_y, level.iy[k]);
+  }
+  // Dense row-order grid if it is small enough, else hashed cells.
+  std::uint64_t buckets = (static_cast<std::uint64_t>(max_x) + 1) * (static_cast<std::uint64_t>(max_y) + 1);
+  if (buckets <= 4 * static_cast<std::uint64_t>(n) + 64) {
+    level.nx = max_x + 1;
+    level.ny = max_y + 1;
+  } else {
+    level.nx = level.ny = 0;
+    buckets = 16;
+    while (buckets < 2 * n) buckets <<= 1;
+    level.mask = static_cast<std::uint32_t>(buckets - 1);
+  }
+  // One extra, always empty, bucket answers the cells outside a dense grid.
+  level.bucket_start.assign(buckets + 2, 0);
+  std::vector<std::uint32_t> key(n);
+  for (std::size_t k = 0; k < n; ++k) {
+    key[k] = level.bucket(level.ix[k], level.iy[k]);
     ++level.bucket_start[key[k] + 1];
   }
-  for (std::uint32_t b = 0; b < buckets; ++b) level.bucket_start[b + 1] += level.bucket_start[b];
+  for (std::uint64_t b = 0; b + 1 < level.bucket_start.size(); ++b)
+    level.bucket_start[b + 1] += level.bucket_start[b];
   level.sorted.resize(n);
   std::vector<std::uint32_t> fill(level.bucket_start.begin(), level.bucket_start.end() - 1);
   for (std::size_t k = 0; k < n; ++k) level.sorted[fill[key[k]]++] = static_cast<Index>(k);
+  level.sx.resize(n);
+  level.sy.resize(n);
+  level.sr.resize(n);
+  for (std::size_t q = 0; q < n; ++q) {
+    const Index i = level.items[level.sorted[q]];
+    level.sx[q] = circles_.cx[i];
+    level.sy[q] = circles_.cy[i];
+    level.sr[q] = circles_.r[i];
+  }
 }
 
 template <typename F>
 void BroadPhase::for_each_in_cell(const Level& level, std::int32_t cx, std::int32_t cy, F&& f) const {
-  const std::uint32_t b = cell_hash(cx, cy) & level.mask;
+  const std::uint32_t b = level.bucket(cx, cy);
+  if (level.nx > 0) {
+    for (std::uint32_t q = level.bucket_start[b]; q < level.bucket_start[b + 1]; ++q) f(level.sorted[q], q);
+    return;
+  }
   for (std::uint32_t q = level.bucket_start[b]; q < level.bucket_start[b + 1]; ++q) {
     const Index k = level.sorted[q];
     if (level.ix[k] == cx && level.iy[k] == cy) f(k, q);
@@ -155,13 +195,19 @@ void BroadPhase::find_pairs(const ContactTriangles& ct, const double* x, const d
         const Index k = level.sorted[p];
         const Index i = level.items[k];
         const std::int32_t ix = level.ix[k], iy = level.iy[k];
+        const double px = level.sx[p], py = level.sy[p], pr = level.sr[p] + margin;
+        // Circles in sorted order: the sweep reads them contiguously.
+        auto near = [&](Index kj, std::uint32_t q) {
+          const double dx = px - level.sx[q], dy = py - level.sy[q], reach = pr + level.sr[q];
+          if (dx * dx + dy * dy < reach * reach) {
+            const Index j = level.items[kj];
+            if (may_interact(ct, i, j)) out.push_back(i < j ? CandidatePair{i, j} : CandidatePair{j, i});
+          }
+        };
         for_each_in_cell(level, ix, iy, [&](Index kj, std::uint32_t q) {
-          if (q > p) test(i, level.items[kj], out);
+          if (q > p) near(kj, q);
         });
-        for (const auto& d : forward) {
-          for_each_in_cell(level, ix + d[0], iy + d[1],
-                           [&](Index kj, std::uint32_t) { test(i, level.items[kj], out); });
-        }
+        for (const auto& d : forward) for_each_in_cell(level, ix + d[0], iy + d[1], near);
       }
     }
     gather(thread_pairs_, pairs);

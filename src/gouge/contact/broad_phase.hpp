@@ -9,8 +9,10 @@
 // Search: a cell sort with no linked lists. Triangles are split into size classes (class 0: radius
 // up to 2 x the median radius; class k: up to 2^(k+1) x the median), so that a few large triangles
 // (coarse plate elements) do not inflate the cells of the many small ones. Each class is binned in
-// a grid of cell size 2 max(r) + margin by a counting sort over hashed cells into one flat array
-// (memory linear in the number of triangles, whatever the extent of the domain). Within a class,
+// a grid of cell size 2 max(r) + margin by a counting sort into one flat array: over the cells of
+// the class's bounding box in order along its longer side when there are at most 4 cells per
+// triangle (then the sweep runs through space in order and stays in cache), else over hashed cells (memory
+// linear in the number of triangles, whatever the extent of the domain). Within a class,
 // every cell is swept against itself and its 4 forward neighbours, so each pair is visited once;
 // a triangle of a smaller class queries the cells of every larger class round its circle. Cost:
 // linear in the number of contact triangles for triangles of similar size per class. The sweeps
@@ -67,7 +69,10 @@ class BroadPhase {
     std::vector<std::int32_t> ix, iy;         // cell of each item (parallel to items)
     std::vector<std::uint32_t> bucket_start;  // counting-sort offsets, buckets + 1
     std::vector<Index> sorted;                // positions into items, sorted by bucket (stable)
-    std::uint32_t mask = 0;                   // buckets - 1 (a power of two)
+    std::vector<double> sx, sy, sr;           // circles in sorted order (contiguous sweeps)
+    std::uint32_t mask = 0;                   // hashed grid: buckets - 1 (a power of two)
+    std::int32_t nx = 0, ny = 0;              // dense grid: cells per row and rows (0: hashed)
+    std::uint32_t bucket(std::int32_t cx, std::int32_t cy) const;
   };
   void bin(Level& level, double ox, double oy);
   template <typename F>

@@ -1,0 +1,59 @@
+// Tests of the distances of contact/proximity.hpp (the role filter of the candidate pairs) against
+// brute-force sampling of the segment and the filled triangle.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "gouge/contact/proximity.hpp"
+#include "gouge/core/rng.hpp"
+
+namespace {
+
+using namespace gouge;
+
+// Smallest distance between points sampled densely on the segment and in the triangle.
+double sampled_distance(Vec2 a, Vec2 b, const std::array<Vec2, 3>& t) {
+  double best = INFINITY;
+  const int n = 60;
+  for (int i = 0; i <= n; ++i) {
+    const Vec2 p = a + (static_cast<double>(i) / n) * (b - a);
+    for (int j = 0; j <= n; ++j) {
+      for (int k = 0; j + k <= n; ++k) {
+        const double u = static_cast<double>(j) / n, v = static_cast<double>(k) / n;
+        const Vec2 q = t[0] + u * (t[1] - t[0]) + v * (t[2] - t[0]);
+        best = std::min(best, norm(p - q));
+      }
+    }
+  }
+  return best;
+}
+
+TEST(ContactProximity, SegmentTriangleDistanceMatchesSampling) {
+  Rng rng(5);
+  int touching = 0;
+  for (int trial = 0; trial < 300; ++trial) {
+    auto point = [&] { return Vec2{rng.uniform(-1.0, 1.0), rng.uniform(-1.0, 1.0)}; };
+    const std::array<Vec2, 3> t{point(), point(), point()};
+    const Vec2 a = point(), b = point();
+    const double exact = std::sqrt(segment_triangle_distance2(a, b, t));
+    const double sampled = sampled_distance(a, b, t);
+    // Sampling overestimates by at most the sample spacing (about 2/60 of the sizes here).
+    EXPECT_LE(exact, sampled + 1e-12) << "trial " << trial;
+    EXPECT_GE(exact, sampled - 0.08) << "trial " << trial;
+    touching += exact == 0.0;
+  }
+  EXPECT_GT(touching, 30);  // crossing and contained segments were exercised
+}
+
+TEST(ContactProximity, SimpleCases) {
+  const std::array<Vec2, 3> t{Vec2{0, 0}, Vec2{1, 0}, Vec2{0, 1}};
+  EXPECT_DOUBLE_EQ(segment_triangle_distance2({0.1, 0.1}, {0.2, 0.2}, t), 0.0);  // inside
+  EXPECT_DOUBLE_EQ(segment_triangle_distance2({-1, 0.5}, {2, 0.5}, t), 0.0);     // crossing
+  EXPECT_DOUBLE_EQ(segment_triangle_distance2({0, -2}, {1, -2}, t), 4.0);        // parallel below
+  EXPECT_NEAR(segment_triangle_distance2({1, 1}, {2, 2}, t), 0.5, 1e-15);        // off the hypotenuse
+  EXPECT_DOUBLE_EQ(point_segment_distance2({2, 0}, {0, 0}, {1, 0}), 1.0);
+  EXPECT_TRUE(segments_intersect({0, 0}, {1, 1}, {0, 1}, {1, 0}));
+  EXPECT_FALSE(segments_intersect({0, 0}, {1, 0}, {0, 1}, {1, 1}));
+}
+
+}  // namespace

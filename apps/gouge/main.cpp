@@ -1,16 +1,18 @@
 // The gouge command-line program (DESIGN.md section 1): `gouge info CONFIG` prints the model
-// summary, `gouge run CONFIG -o DIR` runs it. Errors (gouge::Error) become a message on stderr and
-// exit status 1.
+// summary, `gouge run CONFIG -o DIR` runs it, `gouge analyze` analyses runs, `gouge sweep` runs a
+// parameter sweep. Errors (gouge::Error) become a message on stderr and exit status 1.
 #include <CLI/CLI.hpp>
 
 #include <cstdio>
 #include <exception>
+#include <filesystem>
 
 #include "analyze.hpp"
 #include "commands.hpp"
 #include "gouge/core/error.hpp"
 #include "gouge/core/log.hpp"
 #include "gouge/core/version.hpp"
+#include "sweep.hpp"
 
 int main(int argc, char** argv) {
   CLI::App app{"gouge: 2D combined finite-discrete element simulator of sheared granular fault gouge"};
@@ -60,6 +62,26 @@ int main(int argc, char** argv) {
   analyze->add_option("-o,--output", analyze_opts.output_dir,
                       "where the sweep table goes (default: common parent)");
 
+  gouge::SweepOptions sweep_opts;
+  auto* sweep =
+      app.add_subcommand("sweep", "Run a parameter sweep: one run directory per combination of values");
+  sweep->add_option("config", sweep_opts.config_path,
+                    "configuration file (TOML); with --resume, optional (or the sweep directory)");
+  sweep
+      ->add_option("--set", sweep_opts.overrides,
+                   "override a key for every case (section.key=value) or sweep it (section.key=v1,v2,...)")
+      ->allow_extra_args(false);
+  sweep->add_option("-o,--output", sweep_opts.output_dir, "sweep directory (one run directory per case)");
+  sweep->add_option("--jobs", sweep_opts.jobs, "cases at once (default: cores / threads-per-job)")
+      ->check(CLI::Range(1, 1024));
+  sweep
+      ->add_option("--threads-per-job", sweep_opts.threads_per_job,
+                   "OpenMP threads of each case (default 1, or as the sweep directory records)")
+      ->check(CLI::Range(1, 1024));
+  sweep->add_flag("--slurm", sweep_opts.slurm,
+                  "write DIR/sweep.slurm (a Slurm job array) instead of running");
+  sweep->add_flag("--resume", sweep_opts.resume, "continue the sweep recorded in DIR/sweep.json");
+
   CLI11_PARSE(app, argc, argv);
   try {
     gouge::set_log_level(log_level);
@@ -70,6 +92,16 @@ int main(int argc, char** argv) {
         return 1;
       }
       return gouge::command_run(run_opts);
+    }
+    if (*sweep) {
+      sweep_opts.command_line.assign(argv, argv + argc);
+      // `gouge sweep --resume DIR`: the sweep directory in the place of CONFIG.
+      if (sweep_opts.resume && sweep_opts.output_dir.empty() && !sweep_opts.config_path.empty() &&
+          std::filesystem::is_directory(sweep_opts.config_path)) {
+        sweep_opts.output_dir = sweep_opts.config_path;
+        sweep_opts.config_path.clear();
+      }
+      return gouge::command_sweep(sweep_opts);
     }
     if (*analyze) {
       if (*analyze_from_opt) analyze_opts.from = analyze_from;

@@ -1042,10 +1042,10 @@ void write_slurm(Sweep& s) {
   fs::permissions(path, fs::perms::owner_exec | fs::perms::group_exec | fs::perms::others_exec,
                   fs::perm_options::add);
   write_manifest(s);
-  logger()->info("sweep: wrote {} ({} cases, array 0-{}, {} cpus per task) and each case's config.toml",
-                 path.string(), s.cases.size(), s.cases.size() - 1, t);
-  fmt::print("submit with:  sbatch {}\n", shell_quote(path.string()));
-  fmt::print("then:         gouge analyze {}\n", shell_quote(s.dir.string()));
+  logger()->info("sweep: wrote {} ({} cases, array 0-{}, {} CPU{} per task) and each case's config.toml",
+                 path.string(), s.cases.size(), s.cases.size() - 1, t, t == 1 ? "" : "s");
+  fmt::print("submit with:            sbatch {}\n", shell_quote(path.string()));
+  fmt::print("when the tasks are done: gouge analyze {}\n", shell_quote(s.dir.string()));
 }
 
 }  // namespace

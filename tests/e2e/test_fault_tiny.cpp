@@ -91,6 +91,14 @@ TEST(FaultTiny, ProtocolHoldsTheLoadsAndFilesAreReadable) {
   std::printf("top bar speed in shear: expected %.6g m/s; mean bottom bar load %.6g N, expected %.6g N\n", v,
               mean, force);
   EXPECT_NEAR(mean, force, 0.01 * force);
+  // The gouge carries the load, not the foams: the grains push on the top plate with the bar's
+  // force (mean over the shear records; the foams stay clear of the teeth, fault_model.md).
+  const auto grains_on_top = read_doubles(f, "normal_force_top");
+  double carried = 0.0;
+  for (std::size_t i = first_shear + 1; i < phase.size(); ++i) carried += grains_on_top[i];
+  carried /= static_cast<double>(n);
+  std::printf("grain push on the top plate in shear: measured %.6g N, expected %.6g N\n", carried, force);
+  EXPECT_NEAR(carried, force, 0.05 * force);
 
   // Every recorded dataset is present with one length and readable by h5py; the snapshots by meshio.
   const fs::path& d = reference_run();

@@ -77,6 +77,7 @@ FaultGougeParams read_fault_gouge(Config& config) {
   g.clearance = m.get_double("clearance", g.clearance, Range::non_negative(), "m");
   g.foam_width = m.get_double("foam_width", g.foam_width, Range::positive(), "m");
   g.foam_element = m.get_double("foam_element", g.foam_element, Range::positive(), "m");
+  g.foam_height = m.get_double("foam_height", g.foam_height, Range::non_negative(), "m");
   g.bar_height = m.get_double("bar_height", g.bar_height, Range::positive(), "m");
   g.bar_element = m.get_double("bar_element", g.bar_element, Range::positive(), "m");
   g.sensors_per_row =

@@ -38,13 +38,13 @@ double FaultProtocol::applied_force(double time) const {
   return stress * length_ * thickness_;  // pushes the bottom bar up, towards the gouge
 }
 
-void FaultProtocol::apply(Stepper& stepper) const {
+void FaultProtocol::apply(Stepper& stepper, double time) const {
   switch (phase_) {
     case Phase::consolidate:
       stepper.set_mass_damping(p_.consolidation_damping);
       stepper.set_group_axis("top_bar", 0, 0.0);
       stepper.set_group_axis("bottom_bar", 0, 0.0);
-      set_consolidation_speed(stepper, 0.0);
+      set_consolidation_speed(stepper, time - phase_start_);
       break;
     case Phase::load:
     case Phase::relax:
@@ -84,7 +84,7 @@ void FaultProtocol::enter(Phase next, Stepper& stepper, const State& state, cons
   phase_ = next;
   phase_start_ = state.time;
   if (next != Phase::done) logger()->info("phase '{}' begins", phase_name(next));
-  apply(stepper);
+  apply(stepper, state.time);
   stepper.set_group_force("bottom_bar",
                           {0.0, phase_ == Phase::consolidate ? 0.0 : applied_force(state.time)});
 }

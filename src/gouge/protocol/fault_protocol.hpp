@@ -49,8 +49,10 @@ class FaultProtocol {
   // bar_length: length of the loading bars (m); thickness (m).
   FaultProtocol(const ProtocolParams& p, double bar_length, double thickness);
 
-  // Sets the controls of the current phase (call once before the first step and after a resume).
-  void apply(Stepper& stepper) const;
+  // Sets the controls of the current phase at simulated time `time` (call once before the first
+  // step and after a resume, with the state's time: a consolidation resumed after its velocity ramp
+  // goes on at full speed).
+  void apply(Stepper& stepper, double time) const;
   // Called before every step: checks the phase's stopping rule and moves on when it holds.
   void before_step(Stepper& stepper, const State& state);
   Phase phase() const { return phase_; }

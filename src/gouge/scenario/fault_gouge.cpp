@@ -86,6 +86,10 @@ void validate(const FaultGougeGeometry& g) {
   positive("tooth_gap", g.tooth_gap);
   positive("foam_width", g.foam_width);
   positive("foam_element", g.foam_element);
+  if (!(g.foam_height >= 0.0) || g.foam_height > g.rows * g.grid) {
+    fail("model.foam_height = {} m: must be in [0, rows x grid = {} m] (0: auto, {} x rows x grid)",
+         g.foam_height, g.rows * g.grid, FaultGougeGeometry::foam_height_auto_ratio);
+  }
   positive("bar_height", g.bar_height);
   positive("bar_element", g.bar_element);
   positive("face_element", g.face_element);
@@ -202,12 +206,12 @@ FaultGougeModel build_fault_gouge(const FaultGougeGeometry& g, const FaultGougeM
   }
   out.grain_count = static_cast<Index>(n);
 
-  // Foams closing both ends of the gouge, between the tooth tips.
-  const double foam_h = g.rows * g.grid;
+  // Foams closing both ends of the gouge, centred between the tooth tips.
+  const double foam_h = g.resolved_foam_height();
   const int foam_nx = std::max(1, static_cast<int>(std::round(g.foam_width / g.foam_element)));
   const int foam_ny = std::max(1, static_cast<int>(std::round(foam_h / g.foam_element)));
   const BodyMesh foam = rectangle_tri3(g.foam_width, foam_h, foam_nx, foam_ny);
-  const double foam_y = r_tooth + g.clearance;
+  const double foam_y = r_tooth + g.clearance + 0.5 * (g.rows * g.grid - foam_h);
   out.left_foam = model.mesh.add_body("left_foam", BodyKind::foam, foam_mat, foam,
                                       {out.gouge_start - g.clearance - g.foam_width, foam_y});
   out.right_foam = model.mesh.add_body("right_foam", BodyKind::foam, foam_mat, foam,

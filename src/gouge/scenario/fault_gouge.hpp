@@ -31,6 +31,15 @@ struct FaultGougeGeometry {
   double tooth_gap = 0.8e-3;  // straight face between neighbouring teeth
   double clearance = 0.1e-3;  // initial gap between the grain grid and the tooth tips and foams
   double foam_width = 20e-3;
+  // Foam height, m; 0: auto = foam_height_auto_ratio x rows x grid. The foams are centred between the
+  // tooth tips and shorter than the grain grid, so that they do not carry the normal load once the
+  // gouge has consolidated (G18's gouge is 11.7 mm face to face after consolidation, about 10.1 mm
+  // between the tooth tips: 0.70 of its 9 x 1.6 mm grid; the auto ratio leaves 0.35 mm each side).
+  double foam_height = 0.0;
+  static constexpr double foam_height_auto_ratio = 0.65;
+  double resolved_foam_height() const {
+    return foam_height > 0.0 ? foam_height : foam_height_auto_ratio * rows * grid;
+  }
   double foam_element = 1.6e-3;
   double bar_height = 10e-3;
   double bar_element = 5e-3;

@@ -100,7 +100,7 @@ class FaultGougeCase final : public Case {
   void start(Stepper& stepper, State& state) override {
     state_ = &state;
     stepper.add_contributor(*contact_);
-    protocol_->apply(stepper);
+    protocol_->apply(stepper, state.time);
   }
 
   void before_step(Stepper& stepper, const State& state) override { protocol_->before_step(stepper, state); }

@@ -35,7 +35,7 @@ BatchOrder order_by_colour_and_law(std::span<const std::uint8_t> colour, std::sp
   for (std::size_t i = 0; i < out.order.size(); ++i) {
     const Index e = out.order[i];
     if (i == 0 || colour[e] != colour[out.order[i - 1]] || law[e] != law[out.order[i - 1]]) {
-      out.batches.push_back({static_cast<unsigned>(i), static_cast<unsigned>(i), law[e]});
+      out.batches.push_back({static_cast<unsigned>(i), static_cast<unsigned>(i), law[e], colour[e]});
     }
     out.batches.back().end = static_cast<unsigned>(i + 1);
   }

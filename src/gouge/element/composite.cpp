@@ -1,5 +1,7 @@
 #include "gouge/element/composite.hpp"
 
+#include <algorithm>
+
 #include "gouge/element/colouring.hpp"
 #include "gouge/element/cst.hpp"
 #include "gouge/material/constitutive.hpp"
@@ -14,11 +16,22 @@ CompositeSet build_composite_set(const Mesh& mesh, std::span<const Index> body_l
     law[e] = body_law[mesh.node_body[mesh.tri6[e][0]]];
   }
   const auto colour = colour_elements(flat, 6, mesh.node_count());
-  BatchOrder order = order_by_colour_and_law(colour, law);
+  BatchOrder order = order_by_colour_and_law(std::vector<std::uint8_t>(n, 0), law);
 
   CompositeSet s;
   s.batches = std::move(order.batches);
   s.element = std::move(order.order);
+  {
+    std::vector<Index> nodes(6 * n);
+    std::vector<std::uint8_t> c(n);
+    for (std::size_t i = 0; i < n; ++i) {
+      for (int k = 0; k < 6; ++k) nodes[6 * i + k] = mesh.tri6[s.element[i]][k];
+      c[i] = colour[s.element[i]];
+    }
+    s.gather = build_node_gather(nodes, 6, c, mesh.node_count());
+  }
+  s.force_x.assign(6 * n, 0.0);
+  s.force_y.assign(6 * n, 0.0);
   for (auto& v : s.n) v.resize(n);
   for (auto& v : s.gi) v.resize(n);
   for (auto& v : s.sub_area0) v.resize(n);
@@ -109,28 +122,26 @@ inline Mat2 sub_stress(const LawConstants& c, const SubKinematics& q, double g, 
   return sigma;
 }
 
-template <bool Viscous>
-double composite_batch(const CompositeSet& s, const ElementBatch& batch, const LawConstants& c,
-                       double thickness, const NodeView& v) {
+// Viscous batches: element by element, into the force slots.
+double composite_batch_viscous(const CompositeSet& s, const ElementBatch& batch, const LawConstants& c,
+                               double thickness, const NodeView& v) {
   const double half_t = 0.5 * thickness;
   double power = 0.0;
-#pragma omp for schedule(static)
+#pragma omp for schedule(static) nowait
   for (unsigned i = batch.begin; i < batch.end; ++i) {
     Vec2 p[6], u[6];
-    gather(s, i, v, p, u, Viscous);
+    gather(s, i, v, p, u, true);
     SubKinematics k[4];
     double tr_dbar = 0.0;
-    const double jbar = composite_kinematics(s, i, p, u, Viscous, v.rate_lag, k, tr_dbar);
+    const double jbar = composite_kinematics(s, i, p, u, true, v.rate_lag, k, tr_dbar);
     const double g = volumetric_stress(c.law, c.lambda, jbar);
     Vec2 f[6] = {};
     for (int sub = 0; sub < 4; ++sub) {
-      const Mat2 sigma = sub_stress(c, k[sub], g, Viscous, tr_dbar);
-      if constexpr (Viscous) {
-        const SubKinematics& q = k[sub];
-        const double shift = 0.5 * (tr_dbar - trace(q.d));
-        const Mat2 visc = c.eta * Mat2{q.d.xx + shift, q.d.xy, q.d.yx, q.d.yy + shift};
-        power += q.area_mid * thickness * ddot(visc, q.d);
-      }
+      const Mat2 sigma = sub_stress(c, k[sub], g, true, tr_dbar);
+      const SubKinematics& q = k[sub];
+      const double shift = 0.5 * (tr_dbar - trace(q.d));
+      const Mat2 visc = c.eta * Mat2{q.d.xx + shift, q.d.xy, q.d.yx, q.d.yy + shift};
+      power += q.area_mid * thickness * ddot(visc, q.d);
       Vec2 fs[3];
       triangle_nodal_forces(k[sub].p[0], k[sub].p[1], k[sub].p[2], sigma, half_t, fs);
       const auto& st = composite_sub_triangles[sub];
@@ -138,13 +149,144 @@ double composite_batch(const CompositeSet& s, const ElementBatch& batch, const L
       f[st[1]] += fs[1];
       f[st[2]] += fs[2];
     }
-    for (int kk = 0; kk < 6; ++kk) {
-      const Index nk = s.n[kk][i];
-      v.fx[nk] += f[kk].x;
-      v.fy[nk] += f[kk].y;
+    const std::size_t n = s.size();
+    for (std::size_t kk = 0; kk < 6; ++kk) {
+      s.force_x[kk * n + i] = f[kk].x;
+      s.force_y[kk * n + i] = f[kk].y;
     }
   }
   return power;
+}
+
+// Elastic batches, vectorised (SIMD lanes over elements: gathered node positions, structure-of-
+// arrays reference data), into the force slots. The arithmetic is that of the element-by-element
+// form (sub_stress, triangle_nodal_forces, the per-element sums in sub-triangle order), operation
+// for operation (compiled without contraction, see src/CMakeLists.txt), so the forces are bitwise
+// the same.
+// Kinematics of one sub-triangle (x0, x1, x2): F = G G0^-1 with G = [x1 - x0 | x2 - x0], J = det F.
+[[gnu::always_inline]] inline void sub_kinematics(double x0, double y0, double x1, double y1, double x2,
+                                                  double y2, double gxx, double gxy, double gyx, double gyy,
+                                                  double& fxx, double& fxy, double& fyx, double& fyy,
+                                                  double& j) {
+  const double e1x = x1 - x0, e1y = y1 - y0, e2x = x2 - x0, e2y = y2 - y0;
+  fxx = e1x * gxx + e2x * gyx;
+  fxy = e1x * gxy + e2x * gyy;
+  fyx = e1y * gxx + e2y * gyx;
+  fyy = e1y * gxy + e2y * gyy;
+  j = fxx * fyy - fxy * fyx;
+}
+
+// Forces (t/2) sigma n_jk on the vertices of one sub-triangle, sigma = (mu/J)(B - I) + g I with
+// B = F F^T (B_xy = B_yx bitwise, so sigma is symmetric), n_jk = (y_k - y_j, x_j - x_k).
+[[gnu::always_inline]] inline void sub_forces(double x0, double y0, double x1, double y1, double x2,
+                                              double y2, double fxx, double fxy, double fyx, double fyy,
+                                              double j, double mu, double g, double half_t, double& f0x,
+                                              double& f0y, double& f1x, double& f1y, double& f2x,
+                                              double& f2y) {
+  const double bxx = fxx * fxx + fxy * fxy;
+  const double bxy = fxx * fyx + fxy * fyy;
+  const double byy = fyx * fyx + fyy * fyy;
+  const double m = mu / j;
+  const double sxx = m * (bxx - 1.0) + g, sxy = m * bxy, syy = m * (byy - 1.0) + g;
+  const double n12x = y2 - y1, n12y = x1 - x2;
+  const double n20x = y0 - y2, n20y = x2 - x0;
+  const double n01x = y1 - y0, n01y = x0 - x1;
+  f0x = half_t * (sxx * n12x + sxy * n12y);
+  f0y = half_t * (sxy * n12x + syy * n12y);
+  f1x = half_t * (sxx * n20x + sxy * n20y);
+  f1y = half_t * (sxy * n20x + syy * n20y);
+  f2x = half_t * (sxx * n01x + sxy * n01y);
+  f2y = half_t * (sxy * n01x + syy * n01y);
+}
+
+template <StressLaw Law>
+void composite_batch_elastic(const CompositeSet& s, const ElementBatch& batch, const LawConstants& c,
+                             double thickness, const NodeView& v) {
+  const double half_t = 0.5 * thickness;
+  const double mu = c.mu, lambda = c.lambda;
+  const double* x = v.x;
+  const double* y = v.y;
+  const Index* n0 = s.n[0].data();
+  const Index* n1 = s.n[1].data();
+  const Index* n2 = s.n[2].data();
+  const Index* n3 = s.n[3].data();
+  const Index* n4 = s.n[4].data();
+  const Index* n5 = s.n[5].data();
+  const double *g0xx = s.gi[0].data(), *g0xy = s.gi[1].data(), *g0yx = s.gi[2].data(), *g0yy = s.gi[3].data();
+  const double *g1xx = s.gi[4].data(), *g1xy = s.gi[5].data(), *g1yx = s.gi[6].data(), *g1yy = s.gi[7].data();
+  const double *g2xx = s.gi[8].data(), *g2xy = s.gi[9].data(), *g2yx = s.gi[10].data(),
+               *g2yy = s.gi[11].data();
+  const double *g3xx = s.gi[12].data(), *g3xy = s.gi[13].data(), *g3yx = s.gi[14].data(),
+               *g3yy = s.gi[15].data();
+  const double *a0 = s.sub_area0[0].data(), *a1 = s.sub_area0[1].data(), *a2 = s.sub_area0[2].data(),
+               *a3 = s.sub_area0[3].data();
+  const double* area0 = s.area0.data();
+  const std::size_t n = s.size();
+  double* fx[6];
+  double* fy[6];
+  for (std::size_t k = 0; k < 6; ++k) {
+    fx[k] = s.force_x.data() + k * n;
+    fy[k] = s.force_y.data() + k * n;
+  }
+#pragma omp for simd schedule(simd : static) nowait
+  for (unsigned i = batch.begin; i < batch.end; ++i) {
+    const double x0 = x[n0[i]], x1 = x[n1[i]], x2 = x[n2[i]], x3 = x[n3[i]], x4 = x[n4[i]], x5 = x[n5[i]];
+    const double y0 = y[n0[i]], y1 = y[n1[i]], y2 = y[n2[i]], y3 = y[n3[i]], y4 = y[n4[i]], y5 = y[n5[i]];
+    // Sub-triangles (0, 3, 5), (3, 1, 4), (5, 4, 2), (3, 4, 5) (composite_sub_triangles).
+    double fa[4], fb[4], fc[4], fd[4], j[4];
+    sub_kinematics(x0, y0, x3, y3, x5, y5, g0xx[i], g0xy[i], g0yx[i], g0yy[i], fa[0], fb[0], fc[0], fd[0],
+                   j[0]);
+    sub_kinematics(x3, y3, x1, y1, x4, y4, g1xx[i], g1xy[i], g1yx[i], g1yy[i], fa[1], fb[1], fc[1], fd[1],
+                   j[1]);
+    sub_kinematics(x5, y5, x4, y4, x2, y2, g2xx[i], g2xy[i], g2yx[i], g2yy[i], fa[2], fb[2], fc[2], fd[2],
+                   j[2]);
+    sub_kinematics(x3, y3, x4, y4, x5, y5, g3xx[i], g3xy[i], g3yx[i], g3yy[i], fa[3], fb[3], fc[3], fd[3],
+                   j[3]);
+    double area = 0.0;
+    area += j[0] * a0[i];
+    area += j[1] * a1[i];
+    area += j[2] * a2[i];
+    area += j[3] * a3[i];
+    const double g = volumetric_stress<Law>(lambda, area / area0[i]);
+    double s0x, s0y, s1x, s1y, s2x, s2y;
+    // Per-node sums in sub-triangle order, each from 0 (as the element-by-element form).
+    sub_forces(x0, y0, x3, y3, x5, y5, fa[0], fb[0], fc[0], fd[0], j[0], mu, g, half_t, s0x, s0y, s1x, s1y,
+               s2x, s2y);
+    double e0x = 0.0 + s0x, e0y = 0.0 + s0y, e3x = 0.0 + s1x, e3y = 0.0 + s1y, e5x = 0.0 + s2x,
+           e5y = 0.0 + s2y;
+    sub_forces(x3, y3, x1, y1, x4, y4, fa[1], fb[1], fc[1], fd[1], j[1], mu, g, half_t, s0x, s0y, s1x, s1y,
+               s2x, s2y);
+    e3x += s0x;
+    e3y += s0y;
+    double e1x = 0.0 + s1x, e1y = 0.0 + s1y, e4x = 0.0 + s2x, e4y = 0.0 + s2y;
+    sub_forces(x5, y5, x4, y4, x2, y2, fa[2], fb[2], fc[2], fd[2], j[2], mu, g, half_t, s0x, s0y, s1x, s1y,
+               s2x, s2y);
+    e5x += s0x;
+    e5y += s0y;
+    e4x += s1x;
+    e4y += s1y;
+    const double e2x = 0.0 + s2x, e2y = 0.0 + s2y;
+    sub_forces(x3, y3, x4, y4, x5, y5, fa[3], fb[3], fc[3], fd[3], j[3], mu, g, half_t, s0x, s0y, s1x, s1y,
+               s2x, s2y);
+    e3x += s0x;
+    e3y += s0y;
+    e4x += s1x;
+    e4y += s1y;
+    e5x += s2x;
+    e5y += s2y;
+    fx[0][i] = e0x;
+    fx[1][i] = e1x;
+    fx[2][i] = e2x;
+    fx[3][i] = e3x;
+    fx[4][i] = e4x;
+    fx[5][i] = e5x;
+    fy[0][i] = e0y;
+    fy[1][i] = e1y;
+    fy[2][i] = e2y;
+    fy[3][i] = e3y;
+    fy[4][i] = e4y;
+    fy[5][i] = e5y;
+  }
 }
 
 }  // namespace
@@ -153,13 +295,31 @@ double add_composite_forces(const CompositeSet& s, std::span<const LawConstants>
                             const NodeView& view) {
   if (s.size() == 0) return 0.0;
   double power = 0.0;
-#pragma omp parallel reduction(+ : power)
+  const std::size_t nb = s.batches.size();
+#pragma omp parallel reduction(+ : power) if (s.size() >= s.parallel_threshold)
   {
-    for (const ElementBatch& batch : s.batches) {
+    for (std::size_t b = 0; b < nb; ++b) {
+      const ElementBatch& batch = s.batches[b];
       const LawConstants& c = laws[batch.law];
-      power += c.eta > 0.0 ? composite_batch<true>(s, batch, c, thickness, view)
-                           : composite_batch<false>(s, batch, c, thickness, view);
+      if (c.eta > 0.0) {
+        power += composite_batch_viscous(s, batch, c, thickness, view);
+      } else {
+        switch (c.law) {
+          case StressLaw::munjiza:
+            composite_batch_elastic<StressLaw::munjiza>(s, batch, c, thickness, view);
+            break;
+          case StressLaw::y_compat:
+            composite_batch_elastic<StressLaw::y_compat>(s, batch, c, thickness, view);
+            break;
+          case StressLaw::neo_hookean:
+            composite_batch_elastic<StressLaw::neo_hookean>(s, batch, c, thickness, view);
+            break;
+        }
+      }
     }
+    // Every element's slots are written: add them to the nodes.
+#pragma omp barrier
+    s.gather.add(s.force_x.data(), s.force_y.data(), view.fx, view.fy);
   }
   return power;
 }

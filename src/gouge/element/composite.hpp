@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "gouge/core/vec2.hpp"
+#include "gouge/element/node_gather.hpp"
 #include "gouge/element/node_view.hpp"
 #include "gouge/material/material.hpp"
 #include "gouge/mesh/mesh.hpp"
@@ -23,7 +24,14 @@ struct CompositeSet {
   std::array<std::vector<double>, 4> sub_area0;  // reference areas A_s
   std::vector<double> area0;                     // A0 = sum A_s
   std::vector<Index> element;                    // index into Mesh::tri6
+  // Elements are in mesh order, grouped by law (one batch per law); their forces go to a buffer
+  // of 6 slots per element, which `gather` adds to the nodes in colour order (node_gather.hpp).
   std::vector<ElementBatch> batches;
+  NodeGather gather;
+  mutable std::vector<double> force_x, force_y;  // scratch: slot k of element i at k * size() + i
+  // Element count from which add_composite_forces runs on several threads (a composite element
+  // costs about four 3-node elements).
+  unsigned parallel_threshold = default_parallel_threshold / 4;
   std::size_t size() const { return area0.size(); }
 };
 

@@ -53,7 +53,7 @@ double cst_batch(const CstSet& s, const ElementBatch& batch, const LawConstants&
   const Index* n1 = s.n1.data();
   const Index* n2 = s.n2.data();
   double power = 0.0;
-#pragma omp for schedule(static)
+#pragma omp for schedule(static) nowait
   for (unsigned i = batch.begin; i < batch.end; ++i) {
     const Index a = n0[i], b = n1[i], d = n2[i];
     const double x0 = v.x[a], y0 = v.y[a];
@@ -126,12 +126,18 @@ double add_cst_forces(const CstSet& s, std::span<const LawConstants> laws, doubl
                       const NodeView& view) {
   if (s.size() == 0) return 0.0;
   double power = 0.0;
-#pragma omp parallel reduction(+ : power)
+  const std::size_t nb = s.batches.size();
+#pragma omp parallel reduction(+ : power) if (s.size() >= s.parallel_threshold)
   {
-    for (const ElementBatch& batch : s.batches) {
+    for (std::size_t k = 0; k < nb; ++k) {
+      const ElementBatch& batch = s.batches[k];
       const LawConstants& c = laws[batch.law];
       power += c.eta > 0.0 ? cst_batch_law<true>(s, batch, c, thickness, view)
                            : cst_batch_law<false>(s, batch, c, thickness, view);
+      // Elements of the next colour may share nodes with this one's.
+      if (k + 1 < nb && s.batches[k + 1].colour != batch.colour) {
+#pragma omp barrier
+      }
     }
   }
   return power;

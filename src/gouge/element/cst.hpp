@@ -21,6 +21,7 @@ struct CstSet {
   std::vector<double> area0;   // reference area, m^2
   std::vector<Index> element;  // index into Mesh::tri3
   std::vector<ElementBatch> batches;
+  unsigned parallel_threshold = default_parallel_threshold;  // element count for several threads
   std::size_t size() const { return n0.size(); }
 };
 

@@ -20,9 +20,15 @@ struct NodeView {
 };
 
 // A contiguous range of a kernel's elements that share one colour and one set of law constants.
+// Batches of one colour are adjacent; a kernel needs a barrier only where the colour changes.
 struct ElementBatch {
   unsigned begin = 0, end = 0;
-  unsigned law = 0;  // index into the model's LawConstants
+  unsigned law = 0;     // index into the model's LawConstants
+  unsigned colour = 0;  // no two elements of one colour share a node
 };
+
+// Kernels run their loops on one thread below this many elements (an OpenMP team costs more than
+// it saves on small meshes); the sets hold it so that tests can force the parallel path.
+inline constexpr unsigned default_parallel_threshold = 2048;
 
 }  // namespace gouge

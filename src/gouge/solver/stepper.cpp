@@ -1,10 +1,28 @@
 #include "gouge/solver/stepper.hpp"
 
+#include <chrono>
 #include <cmath>
+#include <numeric>
 
 #include "gouge/core/error.hpp"
 
 namespace gouge {
+
+namespace {
+// Node loops run on one thread below this many nodes (an OpenMP team costs more than it saves).
+constexpr Index parallel_nodes = 8192;
+}  // namespace
+
+const char* StepTimings::name(int phase) {
+  static constexpr const char* names[count] = {"zero forces", "3-node elements", "composite elements",
+                                               "contact",     "loads, groups",   "integration",
+                                               "sampling",    "after update"};
+  return phase >= 0 && phase < count ? names[phase] : "?";
+}
+
+double StepTimings::total() const {
+  return std::accumulate(seconds.begin(), seconds.end(), 0.0);
+}
 
 State State::at_rest(const Model& model) {
   State s;
@@ -218,7 +236,7 @@ double Stepper::strain_energy() const {
 double Stepper::kinetic_energy_half_step() const {
   double ke = 0.0;
   const Index n = model_.mesh.node_count();
-#pragma omp parallel for schedule(static) reduction(+ : ke)
+#pragma omp parallel for schedule(static) reduction(+ : ke) if (n >= parallel_nodes)
   for (Index i = 0; i < n; ++i) {
     ke += 0.5 * model_.mass[i] * (state_.vx[i] * state_.vx[i] + state_.vy[i] * state_.vy[i]);
   }
@@ -226,30 +244,45 @@ double Stepper::kinetic_energy_half_step() const {
 }
 
 void Stepper::step(bool sample) {
+  using clock = std::chrono::steady_clock;
+  clock::time_point last;
+  if (timing_) last = clock::now();
+  auto mark = [&](StepTimings::Phase phase) {
+    if (!timing_) return;
+    const clock::time_point now = clock::now();
+    timings_.seconds[phase] += std::chrono::duration<double>(now - last).count();
+    last = now;
+  };
   const Index n = model_.mesh.node_count();
   double* fx = fx_.data();
   double* fy = fy_.data();
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) if (n >= parallel_nodes)
   for (Index i = 0; i < n; ++i) {
     fx[i] = 0.0;
     fy[i] = 0.0;
   }
+  mark(StepTimings::zero_forces);
   const NodeView v = view();
-  const double visc_power = add_cst_forces(model_.cst, model_.laws, model_.thickness, v) +
-                            add_composite_forces(model_.composite, model_.laws, model_.thickness, v);
+  double visc_power = add_cst_forces(model_.cst, model_.laws, model_.thickness, v);
+  mark(StepTimings::cst);
+  visc_power += add_composite_forces(model_.composite, model_.laws, model_.thickness, v);
+  mark(StepTimings::composite);
   double contact_dissipation = 0.0, contact_potential = 0.0;
   for (ForceContributor* c : contributors_) {
     c->add_forces(state_, v, dt_);
     contact_dissipation += c->dissipated_last_step();
     if (sample) contact_potential += c->potential_energy();
   }
+  mark(StepTimings::contributors);
   const bool loads = !fx_ext_.empty();
   if (loads) {
     std::fill(fx_ext_.begin(), fx_ext_.end(), 0.0);
     std::fill(fy_ext_.begin(), fy_ext_.end(), 0.0);
     apply_loads(fx_ext_.data(), fy_ext_.data());
   }
+  mark(StepTimings::loads);
   const double strain = sample ? strain_energy() : 0.0;
+  mark(StepTimings::sampling);
   if (!groups_.empty())
     advance_rigid_groups(loads ? fx_ext_.data() : nullptr, loads ? fy_ext_.data() : nullptr);
 
@@ -257,6 +290,7 @@ void Stepper::step(bool sample) {
     vx_old_ = state_.vx;
     vy_old_ = state_.vy;
   }
+  mark(StepTimings::loads);
   const double dt = dt_, alpha = alpha_;
   const double c1 = 1.0 - 0.5 * alpha * dt, c2 = 1.0 / (1.0 + 0.5 * alpha * dt);
   const double gx = model_.gravity.x, gy = model_.gravity.y;
@@ -270,7 +304,8 @@ void Stepper::step(bool sample) {
   double* vx = state_.vx.data();
   double* vy = state_.vy.data();
   double ext_power = 0.0, reaction_power = 0.0, damping_power = 0.0, kinetic = 0.0;
-#pragma omp parallel for schedule(static) reduction(+ : ext_power, reaction_power, damping_power, kinetic)
+#pragma omp parallel for schedule(static) reduction(+ : ext_power, reaction_power, damping_power, kinetic) \
+    if (n >= parallel_nodes)
   for (Index i = 0; i < n; ++i) {
     const double m = mass[i];
     const double ex = m * gx + (loads ? fex[i] : 0.0);
@@ -303,6 +338,7 @@ void Stepper::step(bool sample) {
     x[i] += dt * vxn;
     y[i] += dt * vyn;
   }
+  mark(StepTimings::integration);
 
   EnergyLedger inc;
   inc.external_work = dt * ext_power;
@@ -337,6 +373,7 @@ void Stepper::step(bool sample) {
     s.balance_residual = s.total() - initial_total_ - net;
     sample_ = s;
   }
+  mark(StepTimings::sampling);
   led.external_work += inc.external_work;
   led.constraint_work += inc.constraint_work;
   led.damping_dissipation += inc.damping_dissipation;
@@ -345,6 +382,11 @@ void Stepper::step(bool sample) {
   state_.step += 1;
   state_.time += dt;
   for (ForceContributor* c : contributors_) c->after_update(state_);
+  mark(StepTimings::after_update);
+  if (timing_) {
+    ++timings_.steps;
+    if (sample) ++timings_.sampled_steps;
+  }
 }
 
 void Stepper::save(Blob& b) const {

@@ -34,6 +34,26 @@ struct EnergySample {
   double total() const { return kinetic + strain + contact_potential; }
 };
 
+// Wall time of each phase of Stepper::step, summed over the steps taken while timing is on
+// (Stepper::set_timing; bench/step). Phases in step order.
+struct StepTimings {
+  enum Phase : int {
+    zero_forces,   // clearing the force arrays
+    cst,           // 3-node element forces
+    composite,     // 6-node composite element forces
+    contributors,  // contact (skin check, rebuilds, narrow phase, scatter)
+    loads,         // nodal and edge loads, rigid-group motion
+    integration,   // leap-frog update with damping, prescribed velocities and reactions
+    sampling,      // energies of a sample step (strain energy, kinetic energy by body kind)
+    after_update,  // contributors' hooks after the update
+    count
+  };
+  static const char* name(int phase);
+  std::array<double, count> seconds{};
+  std::uint64_t steps = 0, sampled_steps = 0;
+  double total() const;
+};
+
 class Stepper {
  public:
   // The model must be prepared; dt in s. The state must have the model's node count.
@@ -65,6 +85,12 @@ class Stepper {
   void step(bool sample = false);
   const EnergySample& last_sample() const { return sample_; }
   double dt() const { return dt_; }
+  const std::vector<ForceContributor*>& contributors() const { return contributors_; }
+
+  // Phase timing (two clock reads per phase and step while on; off by default).
+  void set_timing(bool on) { timing_ = on; }
+  const StepTimings& timings() const { return timings_; }
+  void reset_timings() { timings_ = StepTimings{}; }
 
   // Checks positions and velocities for non-finite values and every element for inversion
   // (J <= 0); throws gouge::Error naming the body, element or node and the step.
@@ -116,6 +142,8 @@ class Stepper {
   double initial_total_ = 0.0;
   bool have_initial_ = false;
   EnergySample sample_;
+  bool timing_ = false;
+  StepTimings timings_;
 };
 
 }  // namespace gouge

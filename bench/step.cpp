@@ -1,0 +1,359 @@
+// Cost of the whole time step of the fault-gouge model (issue 6) for the paper preset
+// (examples/paper.toml: 2,817 grains, two composite-element plates, foams, bars) and the mini
+// preset (examples/mini.toml), at 1 and 2 OpenMP threads. Prints, per preset and thread count:
+//   ms per step (the run loop: protocol controls + Stepper::step, as `gouge run` does),
+//   element-steps/s (3-node + 6-node elements per second of whole steps), contact-steps/s (contact
+//   evaluations of the whole model per second) and active-point-steps/s,
+//   the time split by phase of the step (Stepper::set_timing): 3-node elements, composite
+//   elements, contact (skin check, narrow phase and any rebuild), loads and rigid groups,
+//   integration and constraints; the broad-phase rebuild cost and how often it happened; the
+//   recording cost per step (sample step, recorded quantities and the health check, amortised
+//   over output.record_every and 1,000 steps), and peak memory (getrusage maxrss).
+//
+// The state: the preset's protocol, shortened so that the set-up costs a minute or so, not days:
+// the bars close at 1 m/s (ramped over 0.2 ms, mass damping 2,000 1/s) until the top bar feels
+// the normal load, the load is ramped over 0.5 ms, relaxed for at most 2 ms (damping 4,000 1/s),
+// then sheared at the preset's V for 2,000 steps. This is a compacted, loaded gouge in shear:
+// every grain in contact, the pair lists and friction histories of a shear state; it is not the
+// dense steady state of a long shear run (fewer contacts per grain, see `points` in the table).
+// The state is cached as a checkpoint (step_cache/<preset>.h5 next to this program; --cache=DIR,
+// --fresh to rebuild it) so that later runs start timing at once.
+//
+// Run: build/release/bench/step [--presets=paper,mini] [--steps=N] [--cache=DIR] [--fresh]
+//      plus Google Benchmark flags (--benchmark_repetitions=3 ...).
+#include <benchmark/benchmark.h>
+#include <omp.h>
+#include <sys/resource.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include <fmt/format.h>
+
+#include "gouge/contact/contact_model.hpp"
+#include "gouge/core/log.hpp"
+#include "gouge/io/case_config.hpp"
+#include "gouge/io/checkpoint.hpp"
+#include "gouge/io/config.hpp"
+#include "gouge/scenario/case.hpp"
+#include "gouge/solver/stepper.hpp"
+
+namespace {
+
+namespace fs = std::filesystem;
+using namespace gouge;
+using clock_type = std::chrono::steady_clock;
+
+double seconds_since(clock_type::time_point t0) {
+  return std::chrono::duration<double>(clock_type::now() - t0).count();
+}
+
+double max_rss_mb() {
+  rusage u{};
+  getrusage(RUSAGE_SELF, &u);
+  return static_cast<double>(u.ru_maxrss) / 1024.0;  // kB on Linux
+}
+
+double current_rss_mb() {
+  std::ifstream f("/proc/self/statm");
+  long pages = 0, resident = 0;
+  f >> pages >> resident;
+  return static_cast<double>(resident) * 4096.0 / (1024.0 * 1024.0);
+}
+
+// The protocol overrides of the short preparation (see the header comment).
+const std::vector<std::string> fast_protocol = {
+    "protocol.consolidation_velocity=1.0", "protocol.consolidation_ramp_time=2e-4",
+    "protocol.consolidation_damping=2000", "protocol.load_ramp_time=5e-4",
+    "protocol.relax_damping=4000",         "protocol.relax_max_time=2e-3"};
+constexpr std::uint64_t shear_warm_steps = 2000;
+constexpr std::uint64_t max_prepare_steps = 400000;
+
+struct Prepared {
+  std::string preset;
+  std::unique_ptr<Case> c;
+  State state;
+  std::unique_ptr<Stepper> stepper;
+  ContactModel* contact = nullptr;
+  double prepare_s = 0.0;
+  std::uint64_t prepare_steps = 0;
+  bool from_cache = false;
+  double rss_after_prepare_mb = 0.0, max_rss_after_prepare_mb = 0.0;
+  std::size_t elements() const { return c->model.cst.size() + c->model.composite.size(); }
+};
+
+std::unique_ptr<Prepared> prepare(const std::string& preset, const fs::path& cache_dir, bool fresh) {
+  auto p = std::make_unique<Prepared>();
+  p->preset = preset;
+  const auto t0 = clock_type::now();
+  Config config = Config::from_file(std::string(GOUGE_SOURCE_DIR) + "/examples/" + preset + ".toml");
+  for (const std::string& s : fast_protocol) config.apply_override(s);
+  p->c = build_case(config);
+  Case& c = *p->c;
+  p->state = State::at_rest(c.model);
+  p->stepper = std::make_unique<Stepper>(c.model, p->state, c.dt);
+  const fs::path cache = cache_dir / (preset + ".h5");
+  const std::string hash = model_hash(c.model);
+  if (!fresh && fs::exists(cache)) {
+    Checkpoint cp = read_checkpoint(cache.string());
+    if (cp.model_hash == hash) {
+      p->state = std::move(cp.state);
+      p->stepper->restore(cp.stepper);
+      c.restore(cp.case_state);
+      p->from_cache = true;
+    }
+  }
+  c.start(*p->stepper, p->state);
+  if (!p->from_cache) {
+    std::uint64_t shear_steps = 0;
+    while (!c.finished(p->state) && shear_steps < shear_warm_steps && p->prepare_steps < max_prepare_steps) {
+      c.before_step(*p->stepper, p->state);
+      p->stepper->step(p->state.step % c.record_every == 0);
+      if (p->state.step % 1000 == 0) p->stepper->check_health();
+      if (c.phase(p->state) == "shear") ++shear_steps;
+      ++p->prepare_steps;
+    }
+    fs::create_directories(cache_dir);
+    Checkpoint cp;
+    cp.state = p->state;
+    p->stepper->save(cp.stepper);
+    c.save(cp.case_state);
+    cp.model_hash = hash;
+    write_checkpoint(cache.string(), cp);
+  }
+  for (ForceContributor* f : p->stepper->contributors()) {
+    if (auto* cm = dynamic_cast<ContactModel*>(f)) p->contact = cm;
+  }
+  p->prepare_s = seconds_since(t0);
+  p->rss_after_prepare_mb = current_rss_mb();
+  p->max_rss_after_prepare_mb = max_rss_mb();
+  return p;
+}
+
+struct Result {
+  std::string preset;
+  int threads = 0;
+  double ms_per_step = 0.0;
+  std::uint64_t steps = 0;
+  StepTimings timings;
+  std::uint64_t rebuilds = 0;
+  double rebuild_ms = 0.0;    // one rebuild of the candidate pairs
+  double recording_ms = 0.0;  // per step, amortised
+  double elements = 0.0, points = 0.0, pairs = 0.0, candidates = 0.0;
+};
+std::vector<Result> results;
+
+// One rebuild of the candidate pairs at the current positions: the first evaluation of a fresh
+// ContactModel with the same skin (it always builds) minus its second (no build).
+double rebuild_ms(Prepared& p) {
+  const Model& m = p.c->model;
+  ContactParams params = p.contact->params();
+  params.skin = p.contact->skin();
+  std::vector<double> fx(p.state.x.size()), fy(p.state.x.size());
+  const NodeView view{p.state.x.data(),  p.state.y.data(), p.state.vx.data(),
+                      p.state.vy.data(), fx.data(),        fy.data()};
+  std::vector<double> samples;
+  for (int r = 0; r < 3; ++r) {
+    ContactModel fresh(m.mesh, m.thickness, params);
+    auto t0 = clock_type::now();
+    fresh.evaluate(view, p.c->dt);
+    const double first = seconds_since(t0);
+    t0 = clock_type::now();
+    fresh.evaluate(view, p.c->dt);
+    samples.push_back(1e3 * (first - seconds_since(t0)));
+  }
+  std::sort(samples.begin(), samples.end());
+  return samples[1];
+}
+
+// Recording cost per step: a sample step's extra cost over a plain step and the recorded
+// quantities, every record_every steps, and the health check every 1,000 steps (as `gouge run`).
+double recording_ms(Prepared& p) {
+  Case& c = *p.c;
+  Stepper& s = *p.stepper;
+  std::vector<std::vector<double>> values(c.extra_series().size());
+  auto time_of = [&](auto&& f) {
+    std::vector<double> t;
+    for (int r = 0; r < 5; ++r) {
+      const auto t0 = clock_type::now();
+      f();
+      t.push_back(seconds_since(t0));
+    }
+    std::sort(t.begin(), t.end());
+    return t[2];
+  };
+  const double plain = time_of([&] {
+    c.before_step(s, p.state);
+    s.step(false);
+  });
+  const double sampled = time_of([&] {
+    c.before_step(s, p.state);
+    s.step(true);
+    c.record_extra(p.state, s, values);
+  });
+  const double health = time_of([&] { s.check_health(); });
+  return 1e3 * (std::max(0.0, sampled - plain) / static_cast<double>(c.record_every) + health / 1000.0);
+}
+
+std::map<std::string, std::unique_ptr<Prepared>> prepared;
+
+void bm_step(benchmark::State& bs, Prepared* p, int threads, std::uint64_t steps) {
+  omp_set_num_threads(threads);
+  Case& c = *p->c;
+  Stepper& s = *p->stepper;
+  // Warm-up: thread pool, caches, a rebuild after the thread count changed.
+  for (int i = 0; i < 20; ++i) {
+    c.before_step(s, p->state);
+    s.step(false);
+  }
+  s.reset_timings();
+  s.set_timing(true);
+  const std::uint64_t rebuilds0 = p->contact->rebuilds();
+  std::uint64_t done = 0;
+  double elapsed = 0.0;
+  for (auto _ : bs) {
+    const auto t0 = clock_type::now();
+    for (std::uint64_t i = 0; i < steps; ++i) {
+      c.before_step(s, p->state);
+      s.step(false);
+    }
+    const double t = seconds_since(t0);
+    bs.SetIterationTime(t);
+    elapsed += t;
+    done += steps;
+  }
+  s.set_timing(false);
+  Result r;
+  r.preset = p->preset;
+  r.threads = threads;
+  r.steps = done;
+  r.ms_per_step = 1e3 * elapsed / static_cast<double>(done);
+  r.timings = s.timings();
+  r.rebuilds = p->contact->rebuilds() - rebuilds0;
+  r.rebuild_ms = rebuild_ms(*p);
+  r.recording_ms = recording_ms(*p);
+  r.elements = static_cast<double>(p->elements());
+  r.points = static_cast<double>(p->contact->active_point_count());
+  r.pairs = static_cast<double>(p->contact->pair_count());
+  r.candidates = static_cast<double>(p->contact->candidate_count());
+  results.push_back(r);
+  const double per_s = 1e3 / r.ms_per_step;
+  bs.counters["ms_per_step"] = r.ms_per_step;
+  bs.counters["element_steps_per_s"] = r.elements * per_s;
+  bs.counters["contact_steps_per_s"] = per_s;
+  bs.counters["points"] = r.points;
+  bs.counters["rebuilds_per_1000"] = 1e3 * static_cast<double>(r.rebuilds) / static_cast<double>(done);
+}
+
+void print_tables() {
+  std::printf("\n");
+  for (const auto& [name, p] : prepared) {
+    const Model& m = p->c->model;
+    std::printf(
+        "%s: %u nodes, %zu 3-node + %zu 6-node elements, %u contact triangles; state at step %llu (t = %.4g "
+        "s, phase %s) %s in %.1f s; skin %.3g m\n",
+        name.c_str(), m.mesh.node_count(), m.cst.size(), m.composite.size(), p->contact->triangles().size(),
+        static_cast<unsigned long long>(p->state.step), p->state.time, p->c->phase(p->state).c_str(),
+        p->from_cache ? "read from the cache" : fmt::format("prepared ({} steps)", p->prepare_steps).c_str(),
+        p->prepare_s, p->contact->skin());
+    std::printf("%s: memory after set-up: resident %.1f MiB, peak (maxrss) %.1f MiB\n", name.c_str(),
+                p->rss_after_prepare_mb, p->max_rss_after_prepare_mb);
+  }
+  std::printf("\n%-6s %3s %9s %12s %12s %12s %8s %8s\n", "preset", "thr", "ms/step", "elem-st/s",
+              "contact-st/s", "point-st/s", "points", "speedup");
+  for (const Result& r : results) {
+    double base = 0.0;
+    for (const Result& q : results) {
+      if (q.preset == r.preset && q.threads == 1) base = q.ms_per_step;
+    }
+    const double per_s = 1e3 / r.ms_per_step;
+    std::printf("%-6s %3d %9.3f %12.3e %12.1f %12.3e %8.0f %8.2f\n", r.preset.c_str(), r.threads,
+                r.ms_per_step, r.elements * per_s, per_s, r.points * per_s, r.points,
+                base > 0.0 ? base / r.ms_per_step : 0.0);
+  }
+  std::printf("\nphase breakdown, ms per step (share of the step)\n%-6s %3s", "preset", "thr");
+  const char* extra[] = {"rebuild(1x)", "rebuilds/1k", "recording"};
+  for (int k = 0; k < StepTimings::count; ++k) std::printf(" %19s", StepTimings::name(k));
+  for (const char* e : extra) std::printf(" %12s", e);
+  std::printf("\n");
+  for (const Result& r : results) {
+    const double steps = static_cast<double>(r.timings.steps);
+    const double total = r.timings.total();
+    std::printf("%-6s %3d", r.preset.c_str(), r.threads);
+    for (int k = 0; k < StepTimings::count; ++k) {
+      const double ms = 1e3 * r.timings.seconds[static_cast<std::size_t>(k)] / steps;
+      std::printf(" %10.4f (%5.1f%%)", ms, 100.0 * r.timings.seconds[static_cast<std::size_t>(k)] / total);
+    }
+    std::printf(" %12.3f %12.2f %12.5f\n", r.rebuild_ms, 1e3 * static_cast<double>(r.rebuilds) / steps,
+                r.recording_ms);
+  }
+  std::printf(
+      "\ncontact = skin check + narrow phase + scatter + the rebuilds that happened (rebuilds/1k per 1,000 "
+      "steps at rebuild(1x) ms each); recording = sample step, recorded quantities and health check, "
+      "amortised per step; peak memory of the whole process so far: %.1f MiB\n",
+      max_rss_mb());
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  std::vector<std::string> presets = {"paper", "mini"};
+  fs::path cache = fs::path(argv[0]).parent_path() / "step_cache";
+  bool fresh = false;
+  std::uint64_t paper_steps = 200, mini_steps = 1000, steps_override = 0;
+  std::vector<char*> rest = {argv[0]};
+  for (int i = 1; i < argc; ++i) {
+    const std::string a = argv[i];
+    if (a.rfind("--presets=", 0) == 0) {
+      presets.clear();
+      std::string list = a.substr(10);
+      for (std::size_t pos = 0; pos <= list.size();) {
+        const std::size_t comma = std::min(list.find(',', pos), list.size());
+        if (comma > pos) presets.push_back(list.substr(pos, comma - pos));
+        pos = comma + 1;
+      }
+    } else if (a.rfind("--cache=", 0) == 0) {
+      cache = a.substr(8);
+    } else if (a == "--fresh") {
+      fresh = true;
+    } else if (a.rfind("--steps=", 0) == 0) {
+      steps_override = std::stoull(a.substr(8));
+    } else {
+      rest.push_back(argv[i]);
+    }
+  }
+  set_log_level("warn");
+  for (const std::string& preset : presets) {
+    std::printf("preparing %s ...\n", preset.c_str());
+    std::fflush(stdout);
+    omp_set_num_threads(1);  // the machine may be shared: one thread cannot be held up by another's
+    prepared[preset] = prepare(preset, cache, fresh);
+  }
+  for (const std::string& preset : presets) {
+    Prepared* p = prepared[preset].get();
+    const std::uint64_t steps = steps_override      ? steps_override
+                                : preset == "paper" ? paper_steps
+                                                    : mini_steps;
+    for (int threads : {1, 2}) {
+      benchmark::RegisterBenchmark(
+          fmt::format("step/{}/threads:{}", preset, threads).c_str(),
+          [p, threads, steps](benchmark::State& bs) { bm_step(bs, p, threads, steps); })
+          ->UseManualTime()
+          ->Iterations(3)
+          ->Unit(benchmark::kMillisecond);
+    }
+  }
+  int n = static_cast<int>(rest.size());
+  benchmark::Initialize(&n, rest.data());
+  benchmark::RunSpecifiedBenchmarks();
+  benchmark::Shutdown();
+  print_tables();
+  return 0;
+}

@@ -1,0 +1,34 @@
+// Deterministic assembly of per-element nodal forces without colour-by-colour sweeps: each
+// element writes the forces on its nodes to its own slots of a buffer (slot k of element e at
+// k * element_count + e), in any order and on any number of threads; then every node adds its
+// slots in a fixed order. That order is the colour order of colouring.hpp, the order in which a
+// colour-by-colour scatter adds them (one element of each colour at most per node), so the sums
+// are bitwise those of that scatter, whatever the thread count. Elements can then be stored and
+// computed in mesh order (neighbours close in memory) instead of sweeping the mesh once per colour.
+#pragma once
+
+#include <cstdint>
+#include <span>
+#include <vector>
+
+#include "gouge/element/node_view.hpp"
+#include "gouge/mesh/mesh.hpp"
+
+namespace gouge {
+
+struct NodeGather {
+  std::vector<Index> node;   // receiving nodes, ascending
+  std::vector<Index> begin;  // slots of node[k]: slot[begin[k]] ... slot[begin[k + 1] - 1]
+  std::vector<Index> slot;   // in colour order
+
+  // fx[node[k]] += bx[s] for the slots s of node[k] in order (the same for y). Call inside an
+  // OpenMP parallel region (work-shared loop with its closing barrier) or outside one.
+  void add(const double* bx, const double* by, double* fx, double* fy) const;
+};
+
+// element_nodes: nodes_per_element node indices per element, in the kernel's element order;
+// colour[e]: the element's colour (colour_elements), no two elements of one colour sharing a node.
+NodeGather build_node_gather(std::span<const Index> element_nodes, int nodes_per_element,
+                             std::span<const std::uint8_t> colour, Index node_count);
+
+}  // namespace gouge

@@ -435,15 +435,18 @@ def fig05_stress_slip(runs: list[Run], out: Path, formats: list[str]) -> tuple[F
     gap, i, kb, ka = sel
     before, after = snaps.get(kb), snaps.get(ka)
     x0, x1, y0, y1 = _gouge_box(before)
-    # A part of the gouge: a fifth of its length around its middle, as G18 shows.
-    xc, half = 0.5 * (x0 + x1), 0.1 * (x1 - x0)
+    # A part of the gouge around its middle, as G18 shows: a fifth of its length, but at least 2.5
+    # window heights long (a short gouge would otherwise give a tall, narrow map).
     pad = 0.5 * (y1 - y0)
+    height = (y1 - y0) + 2.0 * pad
+    xc, half = 0.5 * (x0 + x1), min(0.5 * (x1 - x0), max(0.1 * (x1 - x0), 1.25 * height))
     mask_b = _window_mask(before, xc - half, xc + half, y0 - pad, y1 + pad)
     mask_a = _window_mask(after, xc - half, xc + half, y0 - pad, y1 + pad)
     vals = np.concatenate([style.finite(before.sigma_1[mask_b]) if before.sigma_1 is not None else [],
                            style.finite(after.sigma_1[mask_a]) if after.sigma_1 is not None else []]) * KPA
     vmax = np.percentile(vals, 99) if len(vals) else None
-    fig, axes = plt.subplots(2, 1, figsize=(8.0, 5.0))
+    panel = 6.8 * height / (2.0 * half)  # inches of map height for 6.8 inches of width
+    fig, axes = plt.subplots(2, 1, figsize=(8.0, 2.0 * panel + 1.4), constrained_layout=True)
     ev = r.analysis["events"]
     for ax, snap, mask, lab in [(axes[0], before, mask_b, "(a) before"), (axes[1], after, mask_a, "(b) after")]:
         pc = _stress_map(ax, snap, vmin=0.0 if vmax else None, vmax=vmax, mask=mask)
@@ -452,7 +455,7 @@ def fig05_stress_slip(runs: list[Run], out: Path, formats: list[str]) -> tuple[F
         ax.set_title(f"{lab} the slip at {float(ev['onset_time'][i]):.4g} s (snapshot t = {snap.time:.4g} s)")
         fig.colorbar(pc, ax=ax, label=r"$\sigma_1$ (kPa)", shrink=0.8)
     f = Figure("fig05_stress_slip", style.save(fig, out, "fig05_stress_slip", formats))
-    f.shows = (f"{r.label}: sigma_1 in the middle fifth of the gouge at {before.time:.4g} s and {after.time:.4g} s, "
+    f.shows = (f"{r.label}: sigma_1 in the middle of the gouge ({2 * half * MM:.0f} mm of it) at {before.time:.4g} s and {after.time:.4g} s, "
                f"around the slip at {float(ev['onset_time'][i]):.4g} s (KE release "
                f"{float(ev['kinetic_energy_release'][i]):.3g} J, friction drop {float(ev['friction_drop'][i]):.3g})")
     marks = {r.dir: [(before.time, "o", "Fig. 5a"), (after.time, "*", "Fig. 5b")]}

@@ -33,11 +33,11 @@ TEST(ThreadsTiny, TimeSeriesAgreeBetweenOneAndTwoThreads) {
     dir[t] = fs::temp_directory_path() /
              ("gouge_threads_" + std::to_string(t + 1) + "_" + std::to_string(::getpid()));
     fs::remove_all(dir[t]);
-    // A shortened protocol (faster consolidation, shorter ramp and shear) keeps every phase while
-    // the 2-thread run, slow on a loaded 2-core CI machine, stays short.
+    // A shortened protocol (faster consolidation, shorter shear) keeps every phase and the run's
+    // own checks passing (exit status 0), while the 2-thread run, slow on a loaded 2-core CI
+    // machine, stays short.
     ASSERT_EQ(run("run " + tiny + " -o " + dir[t].string() + " --threads " + std::to_string(t + 1) +
-                  " --set protocol.consolidation_velocity=0.4 --set protocol.load_ramp_time=2e-4"
-                  " --set protocol.shear_duration=2e-3"),
+                  " --set protocol.consolidation_velocity=0.4 --set protocol.shear_duration=2e-3"),
               0);
   }
   const H5File a = H5File::open_read((dir[0] / "timeseries.h5").string());

@@ -355,7 +355,7 @@ int command_run(const RunOptions& o) {
     logger()->info(
         "check: {} = {:.6g} {} (expected {:.6g} {}, difference {:+.3f}%{}){}", r.quantity, r.measured, r.unit,
         r.expected, r.unit, 100.0 * rel,
-        r.tolerance > 0.0 ? fmt::format(", tolerance {:.1f}%", 100.0 * r.tolerance) : std::string(),
+        r.tolerance > 0.0 ? fmt::format(", tolerance {:.3g}%", 100.0 * r.tolerance) : std::string(),
         r.passed() ? "" : "  FAILED");
     ok = ok && r.passed();
   }

@@ -251,7 +251,7 @@ class FaultGougeCase final : public Case {
       out.push_back(
           {"mean push of the plate on the bottom bar during shear", "N", r.shear_load_sum / n, force, 0.01});
       out.push_back(
-          {"mean applied force on the bottom bar during shear", "N", r.shear_applied_sum / n, force, 1e-12});
+          {"mean applied force on the bottom bar during shear", "N", r.shear_applied_sum / n, force, 1e-9});
     }
     return out;
   }

@@ -498,7 +498,8 @@ def fig03_model(runs: list[Run], out: Path, formats: list[str]) -> Figure:
     present = sorted(set(kinds.tolist()))
     for kcode in present:
         ax.plot([], [], "s", color=palette[kcode], label=KIND_NAMES[kcode] if kcode < len(KIND_NAMES) else str(kcode))
-    ax.legend(loc="upper right", ncol=len(present))
+    # Outside the axes, so that it never hides a part of the model (the top bar of a short model).
+    ax.legend(loc="upper left", bbox_to_anchor=(1.01, 1.0), fontsize=7, frameon=False)
     notes = []
     # Dimensions: the whole model, each plate (by body), the gouge.
     xmin, xmax, ymin, ymax = pts[:, 0].min(), pts[:, 0].max(), pts[:, 1].min(), pts[:, 1].max()

@@ -14,6 +14,7 @@
 #include <string>
 #include <vector>
 
+#include "errors.hpp"
 #include "gouge/core/error.hpp"
 #include "gouge/core/vec2.hpp"
 #include "gouge/material/material.hpp"
@@ -23,18 +24,6 @@
 #include "gouge/solver/stepper.hpp"
 
 namespace gouge::test {
-
-// The message of the gouge::Error thrown by `f` (fails the test if none is thrown).
-template <typename F>
-std::string error_of(F&& f) {
-  try {
-    f();
-  } catch (const gouge::Error& e) {
-    return e.what();
-  }
-  ADD_FAILURE() << "expected a gouge::Error";
-  return {};
-}
 
 // Runs the kernels on one thread for the lifetime of the guard. The verification meshes are small
 // (hundreds to a few thousand elements) and are stepped tens of thousands of times; there the

@@ -10,6 +10,7 @@
 #include <sstream>
 #include <string>
 
+#include "../support/errors.hpp"
 #include "gouge/analysis/json.hpp"
 #include "gouge/analysis/run_analysis.hpp"
 #include "gouge/core/error.hpp"
@@ -23,18 +24,7 @@ namespace fs = std::filesystem;
 using namespace gouge::analysis;
 using gouge::test::SyntheticRun;
 
-template <typename F>
-std::string error_of(F&& f) {
-  try {
-    f();
-  } catch (const gouge::Error& e) {
-    return e.what();
-  }
-  ADD_FAILURE() << "expected a gouge::Error";
-  return {};
-}
-
-#define EXPECT_CONTAINS(text, part) EXPECT_NE(std::string(text).find(part), std::string::npos) << (text)
+using gouge::test::error_of;
 
 fs::path scratch(const std::string& name) {
   const fs::path p = fs::temp_directory_path() / ("gouge_test_analysis_" + name);

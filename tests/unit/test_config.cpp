@@ -9,25 +9,15 @@
 #include <fstream>
 #include <string>
 
+#include "../support/errors.hpp"
+
 namespace {
 
 using gouge::Bound;
 using gouge::Config;
 using gouge::Range;
 
-// The message of the gouge::Error thrown by `f` (fails the test if none is thrown).
-template <typename F>
-std::string error_of(F&& f) {
-  try {
-    f();
-  } catch (const gouge::Error& e) {
-    return e.what();
-  }
-  ADD_FAILURE() << "expected a gouge::Error";
-  return {};
-}
-
-#define EXPECT_CONTAINS(text, part) EXPECT_NE(std::string(text).find(part), std::string::npos) << (text)
+using gouge::test::error_of;
 
 const char* const example = R"(
 title = "mini"

@@ -5,6 +5,7 @@
 
 #include <string>
 
+#include "../support/errors.hpp"
 #include "gouge/contact/contact_law.hpp"
 #include "gouge/contact/contact_params.hpp"
 #include "gouge/core/error.hpp"
@@ -13,18 +14,7 @@ namespace {
 
 using namespace gouge;
 
-template <typename F>
-std::string error_of(F&& f) {
-  try {
-    f();
-  } catch (const Error& e) {
-    return e.what();
-  }
-  ADD_FAILURE() << "expected a gouge::Error";
-  return {};
-}
-
-#define EXPECT_CONTAINS(text, part) EXPECT_NE(std::string(text).find(part), std::string::npos) << (text)
+using gouge::test::error_of;
 
 TEST(ContactLaw, BarycentricCoordinatesAreNormalisedDistances) {
   const Vec2 x0{0.0, 0.0}, x1{2.0, 0.0}, x2{0.0, 1.0};

@@ -15,6 +15,7 @@
 #include <string>
 #include <vector>
 
+#include "../support/errors.hpp"
 #include "gouge/core/error.hpp"
 
 namespace {
@@ -27,18 +28,7 @@ using gouge::Vec2;
 
 constexpr double pi = std::numbers::pi;
 
-template <typename F>
-std::string error_of(F&& f) {
-  try {
-    f();
-  } catch (const gouge::Error& e) {
-    return e.what();
-  }
-  ADD_FAILURE() << "expected a gouge::Error";
-  return {};
-}
-
-#define EXPECT_CONTAINS(text, part) EXPECT_NE(std::string(text).find(part), std::string::npos) << (text)
+using gouge::test::error_of;
 
 Mesh finalized(const BodyMesh& body) {
   Mesh m;

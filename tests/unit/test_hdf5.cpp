@@ -10,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include "../support/errors.hpp"
 #include "gouge/core/version.hpp"
 
 namespace {
@@ -17,18 +18,7 @@ namespace {
 using gouge::H5File;
 using gouge::TimeSeriesWriter;
 
-template <typename F>
-std::string error_of(F&& f) {
-  try {
-    f();
-  } catch (const gouge::Error& e) {
-    return e.what();
-  }
-  ADD_FAILURE() << "expected a gouge::Error";
-  return {};
-}
-
-#define EXPECT_CONTAINS(text, part) EXPECT_NE(std::string(text).find(part), std::string::npos) << (text)
+using gouge::test::error_of;
 
 // A fresh file path in the temporary directory, removed at the end of the test.
 class Hdf5 : public ::testing::Test {

@@ -23,8 +23,6 @@ using gouge::StressLaw;
 using gouge::test::error_of;
 using gouge::test::make_material;
 
-#define EXPECT_CONTAINS(text, part) EXPECT_NE(std::string(text).find(part), std::string::npos) << (text)
-
 double& component(Mat2& a, int k) {
   switch (k) {
     case 0:

@@ -8,6 +8,7 @@
 #include <cstdio>
 #include <string>
 
+#include "../support/errors.hpp"
 #include "gouge/core/error.hpp"
 #include "gouge/mesh/generators.hpp"
 
@@ -19,18 +20,7 @@ using gouge::Index;
 using gouge::Mesh;
 using gouge::Vec2;
 
-template <typename F>
-std::string error_of(F&& f) {
-  try {
-    f();
-  } catch (const gouge::Error& e) {
-    return e.what();
-  }
-  ADD_FAILURE() << "expected a gouge::Error";
-  return {};
-}
-
-#define EXPECT_CONTAINS(text, part) EXPECT_NE(std::string(text).find(part), std::string::npos) << (text)
+using gouge::test::error_of;
 
 // The message of finalize() on a mesh with one body "bad" (after a valid body "ok" when
 // `after_valid_body`, so that indices are global).

@@ -33,8 +33,6 @@ using gouge::test::fix;
 using gouge::test::make_material;
 using gouge::test::one_body_model;
 
-#define EXPECT_CONTAINS(text, part) EXPECT_NE(std::string(text).find(part), std::string::npos) << (text)
-
 constexpr double rho = 2000.0, youngs = 1e7, poisson = 0.25, thickness = 0.01;
 
 // Equilateral triangle of side `side` centred at the origin.

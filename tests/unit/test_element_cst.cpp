@@ -362,18 +362,26 @@ TEST(CstKernel, RateUsesTheLaggedConfiguration) {
   EXPECT_LT(fnorm(with[0] - without[0] - eta * d), 1e-9 * eta * fnorm(d));
 }
 
-TEST(CstKernel, BatchesCoverEveryElementOnce) {
+TEST(CstKernel, EveryElementAndForceSlotIsUsedOnce) {
   Kernel k(gouge::rectangle_tri3(2.0, 1.0, 6, 3), material(StressLaw::munjiza));
-  std::vector<int> seen(k.mesh.tri3.size(), 0);
+  const std::size_t n = k.mesh.tri3.size();
+  std::vector<int> seen(n, 0);
   for (const gouge::ElementBatch& b : k.set.batches) {
-    // No two elements of one batch share a node.
-    std::vector<int> used(k.nodes(), 0);
-    for (unsigned i = b.begin; i < b.end; ++i) {
-      ++seen[k.set.element[i]];
-      for (Index n : {k.set.n0[i], k.set.n1[i], k.set.n2[i]}) EXPECT_EQ(used[n]++, 0);
-    }
+    for (unsigned i = b.begin; i < b.end; ++i) ++seen[k.set.element[i]];
   }
   for (int s : seen) EXPECT_EQ(s, 1);
+  // Slot k of element i (k * n + i) goes to node k of that element, once.
+  const gouge::NodeGather& g = k.set.gather;
+  std::vector<int> slot_used(3 * n, 0);
+  for (std::size_t q = 0; q < g.node.size(); ++q) {
+    for (Index j = g.begin[q]; j < g.begin[q + 1]; ++j) {
+      const std::size_t slot = g.slot[j], i = slot % n, corner = slot / n;
+      const Index node = corner == 0 ? k.set.n0[i] : corner == 1 ? k.set.n1[i] : k.set.n2[i];
+      EXPECT_EQ(node, g.node[q]);
+      ++slot_used[slot];
+    }
+  }
+  for (int u : slot_used) EXPECT_EQ(u, 1);
 }
 
 // Element colouring makes the nodal sums independent of the thread count: forces computed on one

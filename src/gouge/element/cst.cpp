@@ -1,5 +1,6 @@
 #include "gouge/element/cst.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 #include "gouge/core/error.hpp"
@@ -18,11 +19,22 @@ CstSet build_cst_set(const Mesh& mesh, std::span<const Index> body_law) {
     for (int k = 0; k < 3; ++k) flat[3 * e + k] = mesh.tri3[e][k];
   }
   const auto colour = colour_elements(flat, 3, mesh.node_count());
-  BatchOrder order = order_by_colour_and_law(colour, law);
+  BatchOrder order = order_by_colour_and_law(std::vector<std::uint8_t>(n, 0), law);
 
   CstSet s;
   s.batches = std::move(order.batches);
   s.element = std::move(order.order);
+  {
+    std::vector<Index> nodes(3 * n);
+    std::vector<std::uint8_t> c(n);
+    for (std::size_t i = 0; i < n; ++i) {
+      for (int k = 0; k < 3; ++k) nodes[3 * i + k] = mesh.tri3[s.element[i]][k];
+      c[i] = colour[s.element[i]];
+    }
+    s.gather = build_node_gather(nodes, 3, c, mesh.node_count());
+  }
+  s.force_x.assign(3 * n, 0.0);
+  s.force_y.assign(3 * n, 0.0);
   for (auto* v : {&s.n0, &s.n1, &s.n2}) v->resize(n);
   for (auto* v : {&s.gi_xx, &s.gi_xy, &s.gi_yx, &s.gi_yy, &s.area0}) v->resize(n);
   for (std::size_t i = 0; i < n; ++i) {
@@ -44,64 +56,103 @@ CstSet build_cst_set(const Mesh& mesh, std::span<const Index> body_law) {
 
 namespace {
 
+// SIMD lanes over elements (gathered node data, structure-of-arrays reference data), forces into
+// the element's slots. The arithmetic is that of the colour-by-colour scatter it replaced,
+// operation for operation (no contraction, src/CMakeLists.txt), so the nodal sums are bitwise the
+// same; the viscous dissipation is a SIMD reduction (summed in another order: equal to rounding).
+// SIMD lanes over elements (gathered node data, structure-of-arrays reference data), forces into
+// the element's slots. The arithmetic is that of the colour-by-colour scatter it replaced,
+// operation for operation (no contraction, src/CMakeLists.txt), so the nodal sums are bitwise the
+// same; the viscous dissipation is a SIMD reduction (summed in another order: equal to rounding).
+struct CstArrays {
+  const Index *n0, *n1, *n2;
+  const double *gxx, *gxy, *gyx, *gyy;
+  const double *x, *y, *vx, *vy;
+  double *f0x, *f1x, *f2x, *f0y, *f1y, *f2y;
+};
+
+// Forces of element i into its slots; returns its viscous dissipation rate (0 if not Viscous).
+template <StressLaw Law, bool Viscous>
+[[gnu::always_inline]] inline double cst_element(const CstArrays& p, unsigned i, double mu, double lambda,
+                                                 double eta, double half_t, double lag) {
+  const Index a = p.n0[i], b = p.n1[i], d = p.n2[i];
+  const double x0 = p.x[a], y0 = p.y[a];
+  const double e1x = p.x[b] - x0, e1y = p.y[b] - y0;
+  const double e2x = p.x[d] - x0, e2y = p.y[d] - y0;
+  // F = G G0^-1
+  const double fxx = e1x * p.gxx[i] + e2x * p.gyx[i];
+  const double fxy = e1x * p.gxy[i] + e2x * p.gyy[i];
+  const double fyx = e1y * p.gxx[i] + e2y * p.gyx[i];
+  const double fyy = e1y * p.gxy[i] + e2y * p.gyy[i];
+  const double j = fxx * fyy - fxy * fyx;
+  const double bxx = fxx * fxx + fxy * fxy;
+  const double bxy = fxx * fyx + fxy * fyy;
+  const double byy = fyx * fyx + fyy * fyy;
+  const double m = mu / j;
+  const double g = volumetric_stress<Law>(lambda, j);
+  double sxx = m * (bxx - 1.0) + g;
+  double sxy = m * bxy;
+  double syy = m * (byy - 1.0) + g;
+  double power = 0.0;
+  if constexpr (Viscous) {
+    // L = W G^-1 on the mid-step edges G - lag W (NodeView::rate_lag), D = sym(L)
+    const double w1x = p.vx[b] - p.vx[a], w1y = p.vy[b] - p.vy[a];
+    const double w2x = p.vx[d] - p.vx[a], w2y = p.vy[d] - p.vy[a];
+    const double m1x = e1x - lag * w1x, m1y = e1y - lag * w1y;
+    const double m2x = e2x - lag * w2x, m2y = e2y - lag * w2y;
+    const double detg = m1x * m2y - m2x * m1y;
+    const double inv = 1.0 / detg;
+    // G^-1 = [[m2y, -m2x], [-m1y, m1x]] / det
+    const double lxx = (w1x * m2y - w2x * m1y) * inv;
+    const double lxy = (-w1x * m2x + w2x * m1x) * inv;
+    const double lyx = (w1y * m2y - w2y * m1y) * inv;
+    const double lyy = (-w1y * m2x + w2y * m1x) * inv;
+    const double dxy = 0.5 * (lxy + lyx);
+    sxx += eta * lxx;
+    syy += eta * lyy;
+    sxy += eta * dxy;
+    power = 0.5 * detg * (2.0 * half_t) * eta * (lxx * lxx + lyy * lyy + 2.0 * dxy * dxy);
+  }
+  // f_i = (t/2) sigma n_jk, n_jk = (y_k - y_j, x_j - x_k)
+  // n12 = (e2y - e1y, e1x - e2x), n20 = (-e2y, e2x), n01 = (e1y, -e1x)
+  const double n12x = e2y - e1y, n12y = e1x - e2x;
+  p.f0x[i] = half_t * (sxx * n12x + sxy * n12y);
+  p.f0y[i] = half_t * (sxy * n12x + syy * n12y);
+  p.f1x[i] = half_t * (-sxx * e2y + sxy * e2x);
+  p.f1y[i] = half_t * (-sxy * e2y + syy * e2x);
+  p.f2x[i] = half_t * (sxx * e1y - sxy * e1x);
+  p.f2y[i] = half_t * (sxy * e1y - syy * e1x);
+  return power;
+}
+
 template <StressLaw Law, bool Viscous>
 double cst_batch(const CstSet& s, const ElementBatch& batch, const LawConstants& c, double thickness,
                  const NodeView& v) {
   const double half_t = 0.5 * thickness;
-  const double mu = c.mu, lambda = c.lambda, eta = c.eta;
-  const Index* n0 = s.n0.data();
-  const Index* n1 = s.n1.data();
-  const Index* n2 = s.n2.data();
+  const double mu = c.mu, lambda = c.lambda, eta = c.eta, lag = v.rate_lag;
+  const std::size_t n = s.size();
+  double* fx = s.force_x.data();
+  double* fy = s.force_y.data();
+  const CstArrays p{s.n0.data(),    s.n1.data(), s.n2.data(), s.gi_xx.data(), s.gi_xy.data(), s.gi_yx.data(),
+                    s.gi_yy.data(), v.x,         v.y,         v.vx,           v.vy,           fx,
+                    fx + n,         fx + 2 * n,  fy,          fy + n,         fy + 2 * n};
   double power = 0.0;
+  if constexpr (Viscous) {
+    // Blocks of elements shared among the threads, SIMD inside a block (the dissipation is a
+    // reduction over this thread's elements).
+    constexpr unsigned block = 256;
+    const unsigned blocks = (batch.end - batch.begin + block - 1) / block;
 #pragma omp for schedule(static) nowait
-  for (unsigned i = batch.begin; i < batch.end; ++i) {
-    const Index a = n0[i], b = n1[i], d = n2[i];
-    const double x0 = v.x[a], y0 = v.y[a];
-    const double e1x = v.x[b] - x0, e1y = v.y[b] - y0;
-    const double e2x = v.x[d] - x0, e2y = v.y[d] - y0;
-    // F = G G0^-1
-    const double fxx = e1x * s.gi_xx[i] + e2x * s.gi_yx[i];
-    const double fxy = e1x * s.gi_xy[i] + e2x * s.gi_yy[i];
-    const double fyx = e1y * s.gi_xx[i] + e2y * s.gi_yx[i];
-    const double fyy = e1y * s.gi_xy[i] + e2y * s.gi_yy[i];
-    const double j = fxx * fyy - fxy * fyx;
-    const double bxx = fxx * fxx + fxy * fxy;
-    const double bxy = fxx * fyx + fxy * fyy;
-    const double byy = fyx * fyx + fyy * fyy;
-    const double m = mu / j;
-    const double g = volumetric_stress<Law>(lambda, j);
-    double sxx = m * (bxx - 1.0) + g;
-    double sxy = m * bxy;
-    double syy = m * (byy - 1.0) + g;
-    if constexpr (Viscous) {
-      // L = W G^-1 on the mid-step edges G - lag W (NodeView::rate_lag), D = sym(L)
-      const double w1x = v.vx[b] - v.vx[a], w1y = v.vy[b] - v.vy[a];
-      const double w2x = v.vx[d] - v.vx[a], w2y = v.vy[d] - v.vy[a];
-      const double lag = v.rate_lag;
-      const double m1x = e1x - lag * w1x, m1y = e1y - lag * w1y;
-      const double m2x = e2x - lag * w2x, m2y = e2y - lag * w2y;
-      const double detg = m1x * m2y - m2x * m1y;
-      const double inv = 1.0 / detg;
-      // G^-1 = [[m2y, -m2x], [-m1y, m1x]] / det
-      const double lxx = (w1x * m2y - w2x * m1y) * inv;
-      const double lxy = (-w1x * m2x + w2x * m1x) * inv;
-      const double lyx = (w1y * m2y - w2y * m1y) * inv;
-      const double lyy = (-w1y * m2x + w2y * m1x) * inv;
-      const double dxy = 0.5 * (lxy + lyx);
-      sxx += eta * lxx;
-      syy += eta * lyy;
-      sxy += eta * dxy;
-      power += 0.5 * detg * thickness * eta * (lxx * lxx + lyy * lyy + 2.0 * dxy * dxy);
+    for (unsigned q = 0; q < blocks; ++q) {
+      const unsigned first = batch.begin + q * block, last = std::min(first + block, batch.end);
+#pragma omp simd reduction(+ : power)
+      for (unsigned i = first; i < last; ++i)
+        power += cst_element<Law, true>(p, i, mu, lambda, eta, half_t, lag);
     }
-    // f_i += (t/2) sigma n_jk, n_jk = (y_k - y_j, x_j - x_k)
-    // n12 = (e2y - e1y, e1x - e2x), n20 = (-e2y, e2x), n01 = (e1y, -e1x)
-    const double n12x = e2y - e1y, n12y = e1x - e2x;
-    v.fx[a] += half_t * (sxx * n12x + sxy * n12y);
-    v.fy[a] += half_t * (sxy * n12x + syy * n12y);
-    v.fx[b] += half_t * (-sxx * e2y + sxy * e2x);
-    v.fy[b] += half_t * (-sxy * e2y + syy * e2x);
-    v.fx[d] += half_t * (sxx * e1y - sxy * e1x);
-    v.fy[d] += half_t * (sxy * e1y - syy * e1x);
+  } else {
+#pragma omp for simd schedule(simd : static) nowait
+    for (unsigned i = batch.begin; i < batch.end; ++i)
+      cst_element<Law, false>(p, i, mu, lambda, eta, half_t, lag);
   }
   return power;
 }
@@ -134,11 +185,10 @@ double add_cst_forces(const CstSet& s, std::span<const LawConstants> laws, doubl
       const LawConstants& c = laws[batch.law];
       power += c.eta > 0.0 ? cst_batch_law<true>(s, batch, c, thickness, view)
                            : cst_batch_law<false>(s, batch, c, thickness, view);
-      // Elements of the next colour may share nodes with this one's.
-      if (k + 1 < nb && s.batches[k + 1].colour != batch.colour) {
-#pragma omp barrier
-      }
     }
+    // Every element's slots are written: add them to the nodes.
+#pragma omp barrier
+    s.gather.add(s.force_x.data(), s.force_y.data(), view.fx, view.fy);
   }
   return power;
 }

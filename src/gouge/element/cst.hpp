@@ -1,13 +1,16 @@
 // The 3-node finite-strain triangle of Munjiza (PHYSICS.md 2.1-2.5): deformation gradient from edge
 // vectors, the stress law of material/constitutive.hpp plus viscous stress eta*D, and nodal forces
 // f_i += (t/2) sigma n_jk from the length-scaled outward normal of the opposite edge.
-// Data is structure of arrays in colour order (see colouring.hpp).
+// Data is structure of arrays in mesh order, grouped by law; each element writes its three nodal
+// forces to its own slots, which a NodeGather adds to the nodes in colour order (node_gather.hpp),
+// so the sums are bitwise those of a colour-by-colour scatter whatever the thread count.
 #pragma once
 
 #include <span>
 #include <vector>
 
 #include "gouge/core/vec2.hpp"
+#include "gouge/element/node_gather.hpp"
 #include "gouge/element/node_view.hpp"
 #include "gouge/material/material.hpp"
 #include "gouge/mesh/mesh.hpp"
@@ -18,9 +21,11 @@ struct CstSet {
   std::vector<Index> n0, n1, n2;
   // Inverse of the reference edge matrix G0 = [X1 - X0 | X2 - X0], row-major.
   std::vector<double> gi_xx, gi_xy, gi_yx, gi_yy;
-  std::vector<double> area0;   // reference area, m^2
-  std::vector<Index> element;  // index into Mesh::tri3
-  std::vector<ElementBatch> batches;
+  std::vector<double> area0;          // reference area, m^2
+  std::vector<Index> element;         // index into Mesh::tri3
+  std::vector<ElementBatch> batches;  // one per law, in mesh order
+  NodeGather gather;
+  mutable std::vector<double> force_x, force_y;              // scratch: slot k of element i at k * size() + i
   unsigned parallel_threshold = default_parallel_threshold;  // element count for several threads
   std::size_t size() const { return n0.size(); }
 };

@@ -84,6 +84,19 @@ Stepper::Stepper(const Model& model, State& state, double dt) : model_(model), s
     node_kind_[i] = static_cast<std::uint8_t>(model.mesh.bodies[model.mesh.node_body[i]].kind);
   load_factor_nodal_.assign(model.nodal_forces.size(), 1.0);
   load_factor_edge_.assign(model.edge_loads.size(), 1.0);
+  std::vector<std::uint8_t> special(fixed_);
+  for (const NodalForce& f : model.nodal_forces) {
+    for (Index v : f.nodes) special[v] = 1;
+  }
+  for (const EdgeLoad& l : model.edge_loads) {
+    for (Index e : l.edges) {
+      special[model.mesh.boundary_edges[e].a] = 1;
+      special[model.mesh.boundary_edges[e].b] = 1;
+    }
+  }
+  for (Index i = 0; i < n; ++i) {
+    if (special[i]) special_nodes_.push_back(i);
+  }
 }
 
 void Stepper::set_mass_damping(double alpha) {
@@ -243,6 +256,34 @@ double Stepper::kinetic_energy_half_step() const {
   return ke;
 }
 
+namespace {
+
+// v^{n+1/2} = (c1 v^{n-1/2} + dt f / m) c2 and x^{n+1} = x^n + dt v^{n+1/2} for every node, the
+// prescribed components taken from vsx/vsy (the arithmetic of Stepper::step's full loop).
+template <bool Loads>
+void integrate_nodes(Index n, double dt, double c1, double c2, double gx, double gy, const double* mass,
+                     const double* inv, const double* fex, const double* fey, const std::uint8_t* fixed,
+                     const double* vsx, const double* vsy, const double* fx, const double* fy, double* x,
+                     double* y, double* vx, double* vy) {
+#pragma omp parallel for simd schedule(simd : static) if (n >= parallel_nodes)
+  for (Index i = 0; i < n; ++i) {
+    const double m = mass[i];
+    const double ex = m * gx + (Loads ? fex[i] : 0.0);
+    const double ey = m * gy + (Loads ? fey[i] : 0.0);
+    const double fxi = fx[i] + ex, fyi = fy[i] + ey;
+    const double vxf = (c1 * vx[i] + dt * fxi * inv[i]) * c2;
+    const double vyf = (c1 * vy[i] + dt * fyi * inv[i]) * c2;
+    const double vxn = (fixed[i] & 1) ? vsx[i] : vxf;
+    const double vyn = (fixed[i] & 2) ? vsy[i] : vyf;
+    vx[i] = vxn;
+    vy[i] = vyn;
+    x[i] += dt * vxn;
+    y[i] += dt * vyn;
+  }
+}
+
+}  // namespace
+
 void Stepper::step(bool sample) {
   using clock = std::chrono::steady_clock;
   clock::time_point last;
@@ -304,39 +345,79 @@ void Stepper::step(bool sample) {
   double* vx = state_.vx.data();
   double* vy = state_.vy.data();
   double ext_power = 0.0, reaction_power = 0.0, damping_power = 0.0, kinetic = 0.0;
-#pragma omp parallel for schedule(static) reduction(+ : ext_power, reaction_power, damping_power, kinetic) \
-    if (n >= parallel_nodes)
-  for (Index i = 0; i < n; ++i) {
-    const double m = mass[i];
-    const double ex = m * gx + (loads ? fex[i] : 0.0);
-    const double ey = m * gy + (loads ? fey[i] : 0.0);
-    const double fxi = fx[i] + ex, fyi = fy[i] + ey;
-    const double vxo = vx[i], vyo = vy[i];
-    double vxn = (c1 * vxo + dt * fxi * inv[i]) * c2;
-    double vyn = (c1 * vyo + dt * fyi * inv[i]) * c2;
-    if (fixed[i]) {
+  // Without damping, gravity or sampling, only the constrained and loaded nodes add to the power
+  // sums: they are summed first (the same arithmetic in the same ascending node order as the full
+  // loop below, on one thread), then every node is updated in a SIMD loop free of reductions and
+  // branches (prescribed components selected). Positions and velocities are bitwise those of the
+  // full loop; on several threads the power sums differ from it by rounding.
+  if (alpha == 0.0 && gx == 0.0 && gy == 0.0 && !sample) {
+    const double* vsx = vx_set_.data();
+    const double* vsy = vy_set_.data();
+    for (const Index i : special_nodes_) {
+      const double m = mass[i];
+      const double ex = m * gx + (loads ? fex[i] : 0.0);
+      const double ey = m * gy + (loads ? fey[i] : 0.0);
+      const double fxi = fx[i] + ex, fyi = fy[i] + ey;
+      const double vxo = vx[i], vyo = vy[i];
+      double vxn = (c1 * vxo + dt * fxi * inv[i]) * c2;
+      double vyn = (c1 * vyo + dt * fyi * inv[i]) * c2;
       if (fixed[i] & 1) {
-        vxn = vx_set_[i];
+        vxn = vsx[i];
         const double r = m * (vxn - vxo) / dt + 0.5 * alpha * m * (vxn + vxo) - fxi;
         rx_[i] = r;
         reaction_power += r * 0.5 * (vxo + vxn);
       }
       if (fixed[i] & 2) {
-        vyn = vy_set_[i];
+        vyn = vsy[i];
         const double r = m * (vyn - vyo) / dt + 0.5 * alpha * m * (vyn + vyo) - fyi;
         ry_[i] = r;
         reaction_power += r * 0.5 * (vyo + vyn);
       }
+      const double bx = 0.5 * (vxo + vxn), by = 0.5 * (vyo + vyn);
+      ext_power += ex * bx + ey * by;
     }
-    const double bx = 0.5 * (vxo + vxn), by = 0.5 * (vyo + vyn);
-    const double v2 = bx * bx + by * by;
-    ext_power += ex * bx + ey * by;
-    damping_power += alpha * m * v2;
-    kinetic += 0.5 * m * v2;
-    vx[i] = vxn;
-    vy[i] = vyn;
-    x[i] += dt * vxn;
-    y[i] += dt * vyn;
+    if (loads) {
+      integrate_nodes<true>(n, dt, c1, c2, gx, gy, mass, inv, fex, fey, fixed, vsx, vsy, fx, fy, x, y, vx,
+                            vy);
+    } else {
+      integrate_nodes<false>(n, dt, c1, c2, gx, gy, mass, inv, fex, fey, fixed, vsx, vsy, fx, fy, x, y, vx,
+                             vy);
+    }
+  } else {
+#pragma omp parallel for schedule(static) reduction(+ : ext_power, reaction_power, damping_power, kinetic) \
+    if (n >= parallel_nodes)
+    for (Index i = 0; i < n; ++i) {
+      const double m = mass[i];
+      const double ex = m * gx + (loads ? fex[i] : 0.0);
+      const double ey = m * gy + (loads ? fey[i] : 0.0);
+      const double fxi = fx[i] + ex, fyi = fy[i] + ey;
+      const double vxo = vx[i], vyo = vy[i];
+      double vxn = (c1 * vxo + dt * fxi * inv[i]) * c2;
+      double vyn = (c1 * vyo + dt * fyi * inv[i]) * c2;
+      if (fixed[i]) {
+        if (fixed[i] & 1) {
+          vxn = vx_set_[i];
+          const double r = m * (vxn - vxo) / dt + 0.5 * alpha * m * (vxn + vxo) - fxi;
+          rx_[i] = r;
+          reaction_power += r * 0.5 * (vxo + vxn);
+        }
+        if (fixed[i] & 2) {
+          vyn = vy_set_[i];
+          const double r = m * (vyn - vyo) / dt + 0.5 * alpha * m * (vyn + vyo) - fyi;
+          ry_[i] = r;
+          reaction_power += r * 0.5 * (vyo + vyn);
+        }
+      }
+      const double bx = 0.5 * (vxo + vxn), by = 0.5 * (vyo + vyn);
+      const double v2 = bx * bx + by * by;
+      ext_power += ex * bx + ey * by;
+      damping_power += alpha * m * v2;
+      kinetic += 0.5 * m * v2;
+      vx[i] = vxn;
+      vy[i] = vyn;
+      x[i] += dt * vxn;
+      y[i] += dt * vyn;
+    }
   }
   mark(StepTimings::integration);
 

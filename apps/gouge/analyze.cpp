@@ -100,10 +100,13 @@ Json analyse_one(const std::string& dir, const AnalyzeOptions& o) {
   logger()->info("  friction median {:.4g}, kinetic energy median {}, thickness median {}",
                  r.box_friction.median, format_number(r.box_kinetic_energy.median, "J"),
                  format_number(r.box_thickness.median, "m"));
-  logger()->info("  {} slip intervals, {} merged events ({} large); mean recurrence time {} ({} values)",
-                 r.slips.slips.time.size(), r.slips.events.count(),
-                 std::count(r.slips.events.large.begin(), r.slips.events.large.end(), std::uint8_t{1}),
-                 format_number(r.ccdf_recurrence.mean, "s"), r.ccdf_recurrence.count);
+  logger()->info(
+      "  slip rule on {} samples every {:.4g} s ({} records each, {}); {} slip samples, {} merged "
+      "events ({} large); mean recurrence time {} ({} values)",
+      r.slip_series.size(), r.slip_series.sample_interval, r.slip_series.records_per_sample,
+      sampling_method_name(r.slip_series.method), r.slips.slips.time.size(), r.slips.events.count(),
+      std::count(r.slips.events.large.begin(), r.slips.events.large.end(), std::uint8_t{1}),
+      format_number(r.ccdf_recurrence.mean, "s"), r.ccdf_recurrence.count);
   logger()->info("  inertial number {}; wrote {} and {}", format_number(r.inertial_number, ""), h5.string(),
                  json.string());
   return summary;

@@ -156,6 +156,14 @@ def fig07_moment_pdf(runs: list[Run], out: Path, formats: list[str]) -> Figure:
 # ---- Fig. 8: time series ----
 
 
+def _slip_interval_note(summary: dict) -> str:
+    n = int(value(summary["slips"].get("records_per_sample", 1)))
+    if n <= 1:
+        return ""
+    how = "block means" if summary["slips"].get("method", "mean") == "mean" else "every n-th record"
+    return f" (every {value(summary['slips']['sample_interval']) * 1e3:g} ms, {how} of {n} records)"
+
+
 def fig08_time_series(runs: list[Run], out: Path, formats: list[str], marks: dict | None = None) -> Figure:
     n = len(runs)
     fig, axes = plt.subplots(3, n, figsize=(3.6 * n + 0.8, 6.0), sharex="col", squeeze=False)
@@ -168,15 +176,31 @@ def fig08_time_series(runs: list[Run], out: Path, formats: list[str], marks: dic
         ek = np.asarray(w["kinetic_energy"])
         h = np.asarray(w["gouge_thickness"]) * MM
         a0, a1, a2 = axes[0, k], axes[1, k], axes[2, k]
-        a0.plot(t, mu, color=c)
-        a1.plot(t, ek, color=c)
-        a2.plot(t, h, color=c)
+        # The series the slip rule used (analysis.interval > 0: block means or every n-th record),
+        # drawn over the records in black; the large-slip onsets are marked on it.
+        ss = r.analysis.get("slip_series")
+        coarse = ss is not None and int(ss["_attrs"].get("records_per_sample", 1)) > 1
+        thin = {"color": c, "lw": 0.5, "alpha": 0.6} if coarse else {"color": c}
+        a0.plot(t, mu, **thin)
+        a1.plot(t, ek, **thin)
+        a2.plot(t, h, **thin)
+        tm, mum = t, mu
+        if coarse:
+            tm = np.asarray(ss["shear_time"])
+            mum = np.asarray(ss["friction"])
+            how = "means" if ss["_attrs"].get("method", "mean") == "mean" else "samples"
+            lab = f"{float(ss['_attrs']['sample_interval']) * 1e3:g} ms {how}"
+            a0.plot(tm, mum, color="k", lw=0.9, label=lab)
+            a1.plot(tm, np.asarray(ss["kinetic_energy"]), color="k", lw=0.9)
+            a2.plot(tm, np.asarray(ss["gouge_thickness"]) * MM, color="k", lw=0.9)
         a1.set_yscale("log" if np.all(ek > 0) and ek.max() / max(ek.min(), 1e-300) > 100 else "linear")
         ev = r.analysis["events"]
         large = np.asarray(ev["large"]).astype(bool)
         onset = np.asarray(ev["onset_time"]) - r.shear_start_time
         if large.any():
-            a0.plot(onset[large], np.interp(onset[large], t, mu), "v", color="k", ms=3, label="large slip onset")
+            a0.plot(onset[large], np.interp(onset[large], tm, mum), "v", color="m" if coarse else "k", ms=3,
+                    label="large slip onset")
+        if large.any() or coarse:
             a0.legend(loc="lower right")
         if marks and r.dir in marks:
             for tm, sym, lab in marks[r.dir]:
@@ -192,7 +216,8 @@ def fig08_time_series(runs: list[Run], out: Path, formats: list[str], marks: dic
             style.panel_label(ax, 3 * k + j)
         s = r.summary
         notes.append(
-            f"{r.label}: {t[-1] - t[0]:.3g} s of shear, {int(value(s['slips']['count']))} slip intervals, "
+            f"{r.label}: {t[-1] - t[0]:.3g} s of shear, {int(value(s['slips']['count']))} slip samples"
+            f"{_slip_interval_note(s)}, "
             f"{int(value(s['events']['large']))} large slips, friction {mu.min():.3f}-{mu.max():.3f}"
         )
     f = Figure("fig08_time_series", style.save(fig, out, "fig08_time_series", formats))

@@ -290,3 +290,56 @@ def test_run_in_progress_is_analysed_up_to_its_last_record(gouge, scratch):
     assert summary["parameters"]["merge_gap"]["value"] == 2
     assert "events" in p.stderr + p.stdout
     assert NS == val(summary["run"]["sensors_per_row"])
+
+
+def test_slip_interval_block_means_match_numpy(gouge, scratch):
+    """analysis.interval = 4 records: the slip rule on numpy block means of the records (the moment
+    keeps the records), and the refusal of an interval that is not a multiple of the record's."""
+    d = make_run(scratch / "interval", snapshots=None)
+    run_gouge(gouge, "analyze", d, "--from", FROM, "--set", f"analysis.interval={4 * DTS!r}")
+    summary, h5 = load(d)
+    w, t0 = window(d, FROM)
+    n = 4
+    blocks = len(w["time"]) // n
+
+    def means(a):
+        return a[: blocks * n].reshape(blocks, n).mean(axis=1)
+
+    t, mu, ek, hh = (means(w[k]) for k in ["time", "friction_top", "kinetic_energy", "gouge_thickness"])
+    g = h5["slip_series"]
+    np.testing.assert_allclose(g["time"][:], t, rtol=1e-12)
+    np.testing.assert_allclose(g["shear_time"][:], t - t0, rtol=1e-9, atol=1e-12)
+    np.testing.assert_allclose(g["friction"][:], mu, rtol=1e-12)
+    np.testing.assert_allclose(g["kinetic_energy"][:], ek, rtol=1e-12)
+    np.testing.assert_allclose(g["gouge_thickness"][:], hh, rtol=1e-12)
+    assert g.attrs["records_per_sample"] == n
+    assert g.attrs["records_left_out"] == len(w["time"]) - blocks * n
+    dmu, dk, dh, mark = reference_slips({"friction_top": mu, "kinetic_energy": ek, "gouge_thickness": hh})
+    np.testing.assert_allclose(h5["slips/friction_drop"][:], dmu[mark], rtol=1e-9)
+    np.testing.assert_allclose(h5["slips/time"][:], t[1:][mark], rtol=1e-12)
+    tr, n_events = reference_recurrence(t, dmu, mark)
+    np.testing.assert_allclose(h5["events/recurrence_time"][:], tr, rtol=1e-9, atol=1e-12)
+    assert val(summary["events"]["count"]) == n_events
+    # Event drops on block means: the slip samples of the event (merge gap 1) and the sample after
+    # its last one when the friction still falls there (the rest of a drop spread by the average).
+    idx = np.nonzero(mark)[0]
+    groups = np.split(idx, np.nonzero(np.diff(idx) - 1 > 1)[0] + 1)
+    drops, spread = [], []
+    for g in groups:
+        k = g[-1] + 1
+        more = k < len(dmu) and dmu[k] > 3e-5
+        drops.append(dmu[g].sum() + (dmu[k] if more else 0.0))
+        spread.append(int(more))
+    np.testing.assert_allclose(h5["events/friction_drop"][:], drops, rtol=1e-9)
+    np.testing.assert_array_equal(h5["events/spread"][:], spread)
+    assert val(summary["events"]["spread"]) == sum(spread)
+    assert val(summary["slips"]["sample_interval"]) == pytest.approx(n * DTS, rel=1e-12)
+    assert summary["parameters"]["interval"] == {"value": pytest.approx(n * DTS, rel=1e-15), "unit": "s"}
+    assert summary["parameters"]["interval_method"] == "mean"
+    # The seismic moment is still that of the records: delta = 1.8 V Dt_s.
+    assert len(h5["moment/moment"]) == len(w["time"]) - 1
+    assert val(summary["seismic_moment"]["noise_threshold"]) == pytest.approx(1.8 * V * DTS, rel=1e-12)
+    print(f"interval {n * DTS:g} s: {blocks} blocks, {mark.sum()} slips, {n_events} events "
+          f"({sum(spread)} with a spread sample), {len(tr)} recurrence times")
+    p = run_gouge(gouge, "analyze", d, "--from", FROM, "--set", f"analysis.interval={1.5 * DTS!r}", check=False)
+    assert p.returncode == 1 and "not a whole multiple of the record interval" in p.stderr, p.stderr

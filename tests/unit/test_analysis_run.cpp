@@ -233,6 +233,62 @@ TEST(AnalysisRun, WritesBothFiles) {
   EXPECT_NEAR(summary.find("recurrence_time")->find("mean")->find("value")->as_double(), 0.08, 1e-12);
 }
 
+TEST(AnalysisRun, SlipIntervalIsRecordedAndChecked) {
+  const fs::path dir = scratch("interval");
+  SyntheticRun s;  // records every 2 ms, 401 shear records, a slip every 40 intervals
+  s.write(dir);
+  gouge::Config c = gouge::Config::from_string("[analysis]\nfrom = 0.0\ninterval = 4e-3\n", "run.toml");
+  const AnalysisParams p = read_analysis_params(c);
+  EXPECT_DOUBLE_EQ(p.interval, 4e-3);
+  EXPECT_EQ(p.interval_method, SamplingMethod::mean);
+  const RunData run = read_run(dir.string(), p.from);
+  const RunAnalysis r = analyse_run(run, p);
+  // 401 records in blocks of 2: 200 samples, 1 record left out. The moment keeps the records.
+  EXPECT_EQ(r.slip_series.records_per_sample, 2u);
+  EXPECT_EQ(r.slip_series.size(), 200u);
+  EXPECT_EQ(r.slip_series.records_left_out, 1u);
+  EXPECT_EQ(r.moments.moment.size(), 400u);
+  EXPECT_NEAR(r.noise_threshold, 1.8 * s.shear_velocity * s.record_interval(), 1e-18);
+  // Block k holds records 2k, 2k+1; the slips are records 40c+39 -> 40c+40 (c = 0..9), between blocks
+  // 20c+19 and 20c+20, so each is one slip sample, its drop by hand: mean(mu, mu + 4e-4) -
+  // mean(mu + 4e-4 - 0.02, mu + 8e-4 - 0.02) = 0.02 - 4e-4, with a kinetic-energy release of
+  // (6e-6 + 1e-6)/2 - 1e-6 J. The tenth slip (record 400) is the record left out: 9 slips, the first
+  // dropped, 7 recurrence times of 40 records between the other 8.
+  ASSERT_EQ(r.slips.slips.time.size(), 9u);
+  EXPECT_NEAR(r.slips.slips.friction_drop[0], 0.02 - 4e-4, 1e-12);
+  EXPECT_NEAR(r.slips.slips.kinetic_energy_release[0], 2.5e-6, 1e-18);
+  ASSERT_EQ(r.slips.recurrence_time.size(), 7u);
+  EXPECT_NEAR(r.ccdf_recurrence.mean, 40 * s.record_interval(), 1e-12);
+
+  write_analysis_h5((dir / "analysis.h5").string(), run, p, r);
+  const Json summary = summary_json(run, p, r);
+  EXPECT_DOUBLE_EQ(summary.find("parameters")->find("interval")->find("value")->as_double(), 4e-3);
+  EXPECT_EQ(summary.find("parameters")->find("interval_method")->as_string(), "mean");
+  EXPECT_DOUBLE_EQ(summary.find("slips")->find("sample_interval")->find("value")->as_double(), 4e-3);
+  EXPECT_DOUBLE_EQ(summary.find("slips")->find("samples")->find("value")->as_double(), 200.0);
+  EXPECT_DOUBLE_EQ(summary.find("seismic_moment")->find("sample_interval")->find("value")->as_double(),
+                   s.record_interval());
+  const gouge::H5File f = gouge::H5File::open_read((dir / "analysis.h5").string());
+  EXPECT_DOUBLE_EQ(f.double_attribute("slip_sample_interval"), 4e-3);
+  EXPECT_EQ(f.string_attribute("slip_sampling"), "mean");
+  EXPECT_EQ(gouge::read_doubles(f.open_group("slip_series"), "friction").size(), 200u);
+  EXPECT_EQ(gouge::read_doubles(f.open_group("intervals"), "friction_drop").size(), 199u);
+
+  // Refusals, naming the key, the value and what is allowed.
+  AnalysisParams q = p;
+  q.interval = 3e-3;
+  EXPECT_CONTAINS(error_of([&] { analyse_run(run, q); }),
+                  "analysis.interval = 0.003 s is not a whole multiple");
+  q.interval = 1e-3;
+  EXPECT_CONTAINS(error_of([&] { analyse_run(run, q); }), "shorter than the record interval 0.002 s");
+  q.interval = 2.0;  // 1000 records per sample for a window of 401
+  EXPECT_CONTAINS(error_of([&] { analyse_run(run, q); }), "needs at least 2");
+  gouge::Config neg = gouge::Config::from_string("[analysis]\ninterval = -2e-3\n", "run.toml");
+  EXPECT_CONTAINS(error_of([&] { read_analysis_params(neg); }), "analysis.interval");
+  gouge::Config method = gouge::Config::from_string("[analysis]\ninterval_method = \"avg\"\n", "run.toml");
+  EXPECT_CONTAINS(error_of([&] { read_analysis_params(method); }), "mean");
+}
+
 TEST(AnalysisJson, DumpsNumbersStringsAndNulls) {
   Json j = Json::object();
   j["a"] = Json::quantity(0.1, "m");

@@ -61,6 +61,10 @@ void write_analysis_h5(const std::string& path, const RunData& run, const Analys
   file.set_double_attribute("window_end_time", run.time.back());
   file.set_double_attribute("record_interval", r.record_interval);
   file.set_double_attribute("noise_threshold", r.noise_threshold);
+  file.set_double_attribute("slip_sample_interval", r.slip_series.sample_interval);
+  file.set_int_attribute("slip_records_per_sample",
+                         static_cast<std::int64_t>(r.slip_series.records_per_sample));
+  file.set_string_attribute("slip_sampling", sampling_method_name(r.slip_series.method));
   file.set_double_attribute("sensor_spacing", run.sensor_spacing);
 
   // The analysed records.
@@ -77,6 +81,28 @@ void write_analysis_h5(const std::string& path, const RunData& run, const Analys
         "friction coefficient of the bottom plate, as recorded");
     put(g, "kinetic_energy", run.kinetic_energy, "J", "kinetic energy of the whole system");
     put(g, "gouge_thickness", run.gouge_thickness, "m", "gouge thickness from the sensor rows");
+  }
+
+  // The series the slip rule used.
+  {
+    const H5Group g = file.create_group("slip_series");
+    const SlipSeries& ss = r.slip_series;
+    std::vector<double> shear_time(ss.time.size());
+    for (std::size_t j = 0; j < ss.time.size(); ++j) shear_time[j] = ss.time[j] - run.shear_start_time;
+    const bool mean = ss.method == SamplingMethod::mean && ss.records_per_sample > 1;
+    put(g, "time", ss.time, "s",
+        mean ? "mean time of the records of each block" : "time of the record (since the start of the run)");
+    put(g, "shear_time", shear_time, "s", "time since the first record of the shear phase");
+    put(g, "friction", ss.friction, "1",
+        mean ? "block mean of the friction coefficient analysed" : "friction coefficient analysed");
+    put(g, "kinetic_energy", ss.kinetic_energy, "J",
+        mean ? "block mean of the kinetic energy" : "kinetic energy of the whole system");
+    put(g, "gouge_thickness", ss.thickness, "m",
+        mean ? "block mean of the gouge thickness" : "gouge thickness from the sensor rows");
+    g.set_double_attribute("sample_interval", ss.sample_interval);
+    g.set_int_attribute("records_per_sample", static_cast<std::int64_t>(ss.records_per_sample));
+    g.set_int_attribute("records_left_out", static_cast<std::int64_t>(ss.records_left_out));
+    g.set_string_attribute("method", sampling_method_name(ss.method));
   }
 
   // Seismic moment of every sample.
@@ -119,14 +145,16 @@ void write_analysis_h5(const std::string& path, const RunData& run, const Analys
   {
     const H5Group g = file.create_group("intervals");
     const IntervalChanges& c = r.slips.changes;
-    put(g, "friction_drop", c.friction_drop, "1", "mu_{j-1} - mu_j for every interval of the window");
-    put(g, "kinetic_energy_release", c.kinetic_energy_release, "J", "E_k,j - E_k,j-1 for every interval");
-    put(g, "thickness_drop", c.thickness_drop, "m", "h_{j-1} - h_j for every interval");
+    put(g, "friction_drop", c.friction_drop, "1", "mu_{j-1} - mu_j for every sample j of slip_series");
+    put(g, "kinetic_energy_release", c.kinetic_energy_release, "J",
+        "E_k,j - E_k,j-1 for every sample of slip_series");
+    put(g, "thickness_drop", c.thickness_drop, "m", "h_{j-1} - h_j for every sample of slip_series");
   }
   {
     const H5Group g = file.create_group("slips");
     const Slips& s = r.slips.slips;
-    put(g, "interval", s.interval, "", "index of the slip interval (0: from the first to the second record)");
+    put(g, "interval", s.interval, "",
+        "index of the slip sample (0: from the first to the second entry of slip_series)");
     put(g, "time", s.time, "s", "time at the end of the slip interval");
     put(g, "friction_drop", s.friction_drop, "1", "friction drop of the slip interval");
     put(g, "kinetic_energy_release", s.kinetic_energy_release, "J",
@@ -152,6 +180,9 @@ void write_analysis_h5(const std::string& path, const RunData& run, const Analys
     put(g, "thickness_drop", e.thickness_drop, "m", "thickness drop of the event");
     put(g, "large", e.large, "", "1 for a large event (enters the recurrence times)");
     put(g, "cut", e.cut, "", "1 for an event that may go on past the end of the window");
+    put(g, "spread", e.spread, "",
+        "1 for an event that took in the sample after its last slip sample (block means: the rest of a "
+        "drop spread over the next block)");
     put(g, "recurrence_time", r.slips.recurrence_time, "s", "time between consecutive large events");
     const H5Group cg = g.create_group("ccdf");
     put_ccdf(cg, "friction_drop", r.ccdf_event_friction_drop, "1");

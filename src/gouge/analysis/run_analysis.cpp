@@ -40,6 +40,8 @@ AnalysisParams read_analysis_params(Config& config) {
                             : PdfNormalisation::per_class;
   p.power_law_x_min = a.get_double("power_law_x_min", p.power_law_x_min, Range::non_negative(), "m");
   p.power_law_min_tail = a.get_int("power_law_min_tail", p.power_law_min_tail, Range::at_least(2));
+  p.interval = a.get_double("interval", p.interval, Range::non_negative(), "s");
+  p.interval_method = sampling_method_from_name(a.get_string("interval_method", "mean", {"mean", "sample"}));
   SlipParams& s = p.slips;
   s.friction_drop_min = a.get_double("friction_drop_min", s.friction_drop_min, Range::non_negative());
   s.kinetic_energy_release_min =
@@ -84,6 +86,8 @@ Json params_json(const AnalysisParams& p) {
   j["pdf_normalisation"] = pdf_normalisation_name(p.pdf_normalisation);
   j["power_law_x_min"] = Json::quantity(p.power_law_x_min, "m");
   j["power_law_min_tail"] = Json::quantity(static_cast<double>(p.power_law_min_tail), "");
+  j["interval"] = Json::quantity(p.interval, "s");
+  j["interval_method"] = sampling_method_name(p.interval_method);
   j["friction_drop_min"] = Json::quantity(p.slips.friction_drop_min, "1");
   j["kinetic_energy_release_min"] = Json::quantity(p.slips.kinetic_energy_release_min, "J");
   j["merge_gap"] = Json::quantity(static_cast<double>(p.slips.merge_gap), "");
@@ -196,8 +200,15 @@ RunAnalysis analyse_run(const RunData& run, const AnalysisParams& p) {
   r.box_kinetic_energy = boxplot(run.kinetic_energy);
   r.box_thickness = boxplot(run.gouge_thickness);
 
-  // Slips, events, recurrence.
-  r.slips = analyse_slips(run.time, run.friction, run.kinetic_energy, run.gouge_thickness, p.slips);
+  // Slips, events, recurrence: on the records, or on their block means (or every n-th record) at
+  // analysis.interval. The seismic moment above keeps the records (delta = noise_factor V Dt_s).
+  r.slip_series =
+      slip_series(run.time, run.friction, run.kinetic_energy, run.gouge_thickness,
+                  records_per_sample(p.interval, r.record_interval), r.record_interval, p.interval_method);
+  const SlipSeries& ss = r.slip_series;
+  SlipParams sp = p.slips;
+  sp.take_spread_drop = ss.method == SamplingMethod::mean && ss.records_per_sample > 1;
+  r.slips = analyse_slips(ss.time, ss.friction, ss.kinetic_energy, ss.thickness, sp);
   const Slips& s = r.slips.slips;
   const SlipEvents& e = r.slips.events;
   r.ccdf_friction_drop = positive_ccdf(s.friction_drop);
@@ -213,12 +224,11 @@ RunAnalysis analyse_run(const RunData& run, const AnalysisParams& p) {
       log_correlations(e.friction_drop, e.kinetic_energy_release, e.thickness_drop, p.correlation_selection);
   for (std::int64_t gap : p.sensitivity_merge_gaps) {
     for (double drop : p.sensitivity_large_friction_drops) {
-      SlipParams q = p.slips;
+      SlipParams q = sp;
       q.merge_gap = gap;
       q.large = LargeEvent::friction_drop;
       q.large_friction_drop_min = drop;
-      const SlipAnalysis a =
-          analyse_slips(run.time, run.friction, run.kinetic_energy, run.gouge_thickness, q);
+      const SlipAnalysis a = analyse_slips(ss.time, ss.friction, ss.kinetic_energy, ss.thickness, q);
       r.sensitivity_mean.push_back(mean(a.recurrence_time));
       r.sensitivity_count.push_back(static_cast<std::int64_t>(a.recurrence_time.size()));
     }
@@ -333,6 +343,7 @@ Json summary_json(const RunData& run, const AnalysisParams& p, const RunAnalysis
 
   Json& m = j["seismic_moment"];
   m["noise_threshold"] = Json::quantity(r.noise_threshold, "m");
+  m["sample_interval"] = Json::quantity(r.record_interval, "s");
   m["samples"] = Json::count(r.moments.moment.size());
   m["events_all"] = Json::count(r.events_all);
   m["events_nc"] = Json::count(r.events_nc);
@@ -362,6 +373,11 @@ Json summary_json(const RunData& run, const AnalysisParams& p, const RunAnalysis
 
   const double duration = run.time.back() - run.time.front();
   Json& s = j["slips"];
+  s["sample_interval"] = Json::quantity(r.slip_series.sample_interval, "s");
+  s["records_per_sample"] = Json::count(r.slip_series.records_per_sample);
+  s["method"] = sampling_method_name(r.slip_series.method);
+  s["samples"] = Json::count(r.slip_series.size());
+  s["records_left_out"] = Json::count(r.slip_series.records_left_out);
   s["count"] = Json::count(r.slips.slips.time.size());
   s["rate"] =
       Json::quantity(duration > 0 ? static_cast<double>(r.slips.slips.time.size()) / duration : nan, "1/s");
@@ -373,6 +389,7 @@ Json summary_json(const RunData& run, const AnalysisParams& p, const RunAnalysis
   e["count"] = Json::count(r.slips.events.count());
   e["large"] = Json::count(count_flags(r.slips.events.large));
   e["cut"] = Json::count(count_flags(r.slips.events.cut));
+  e["spread"] = Json::count(count_flags(r.slips.events.spread));
   e["large_kinetic_energy_cut"] = Json::quantity(r.slips.large_kinetic_energy_cut, "J");
   e["friction_drop"] = ccdf_json(r.ccdf_event_friction_drop, "1");
   e["kinetic_energy_release"] = ccdf_json(r.ccdf_event_kinetic_energy_release, "J");

@@ -21,6 +21,7 @@
 #include "gouge/analysis/run_data.hpp"
 #include "gouge/analysis/seismic_moment.hpp"
 #include "gouge/analysis/slip_events.hpp"
+#include "gouge/analysis/slip_sampling.hpp"
 #include "gouge/analysis/statistics.hpp"
 
 namespace gouge {
@@ -52,6 +53,8 @@ struct AnalysisParams {
   double power_law_x_min = 0.0;  // m; 0: chosen by minimum KS distance
   std::int64_t power_law_min_tail = 50;
   // Slips and recurrence (sections 6.4, 6.6).
+  double interval = 0.0;  // s between the samples of the slip rule; 0: every record (the paper's rule)
+  SamplingMethod interval_method = SamplingMethod::mean;  // block averages or decimation
   SlipParams slips;
   std::vector<std::int64_t> sensitivity_merge_gaps = {0, 1, 2, 5};
   std::vector<double> sensitivity_large_friction_drops = {1e-4, 3e-4, 1e-3};
@@ -84,7 +87,7 @@ struct LogCorrelation {
 
 struct RunAnalysis {
   double noise_threshold = nan;  // delta used (m)
-  double record_interval = nan;  // Dt_s (s)
+  double record_interval = nan;  // Dt_s (s), also the sample interval of the seismic moment
   // Seismic moment.
   MomentSeries moments;
   std::vector<double> moment_time;  // time of each sample (end of its interval), s
@@ -94,7 +97,8 @@ struct RunAnalysis {
   LogNormalFit log_normal_c;
   // Macroscopic time series.
   BoxplotStats box_friction, box_kinetic_energy, box_thickness;
-  // Slips.
+  // Slips: the series the slip rule used (records, block means or every n-th record), and its results.
+  SlipSeries slip_series;
   SlipAnalysis slips;
   CcdfSummary ccdf_friction_drop, ccdf_kinetic_energy_release, ccdf_thickness_drop;
   CcdfSummary ccdf_event_friction_drop, ccdf_event_kinetic_energy_release, ccdf_event_thickness_drop;

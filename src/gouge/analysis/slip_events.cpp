@@ -81,12 +81,18 @@ SlipAnalysis analyse_slips(std::span<const double> time, std::span<const double>
     while (last + 1 < marked.size() && marked[last + 1] - marked[last] - 1 <= p.merge_gap) ++last;
     const std::int64_t k0 = marked[m];
     const std::int64_t k1 = marked[last];
-    const auto r0 = static_cast<std::size_t>(k0);      // record at the onset
-    const auto r1 = static_cast<std::size_t>(k1) + 1;  // record at the end
+    // The sample after the last slip sample, taken in when the friction still falls there.
+    const bool spread = p.take_spread_drop && k1 + 1 < intervals &&
+                        c.friction_drop[static_cast<std::size_t>(k1 + 1)] > p.friction_drop_min;
+    const std::int64_t k_end = spread ? k1 + 1 : k1;
+    const auto r0 = static_cast<std::size_t>(k0);         // record at the onset
+    const auto r1 = static_cast<std::size_t>(k_end) + 1;  // record at the end
     double dmu = 0.0, dk = 0.0, dh = 0.0;
     if (p.magnitude == EventMagnitude::sum) {
-      for (std::size_t q = m; q <= last; ++q) {
-        const auto u = static_cast<std::size_t>(marked[q]);
+      std::vector<std::size_t> summed;
+      for (std::size_t q = m; q <= last; ++q) summed.push_back(static_cast<std::size_t>(marked[q]));
+      if (spread) summed.push_back(static_cast<std::size_t>(k_end));
+      for (std::size_t u : summed) {
         dmu += c.friction_drop[u];
         dk += c.kinetic_energy_release[u];
         dh += c.thickness_drop[u];
@@ -116,7 +122,8 @@ SlipAnalysis analyse_slips(std::span<const double> time, std::span<const double>
     e.friction_drop.push_back(dmu);
     e.kinetic_energy_release.push_back(dk);
     e.thickness_drop.push_back(dh);
-    e.cut.push_back(k1 + p.merge_gap >= intervals - 1 ? 1 : 0);
+    e.spread.push_back(spread ? 1 : 0);
+    e.cut.push_back(k_end + p.merge_gap >= intervals - 1 ? 1 : 0);
     m = last + 1;
   }
 

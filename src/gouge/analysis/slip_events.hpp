@@ -17,6 +17,10 @@
 //     largest E_k inside it ("peak_kinetic_energy");
 //  4. it is large if its friction drop >= large_friction_drop_min (3e-4, "friction_drop"), or if its
 //     kinetic-energy release is at least the median over all events ("top_half_kinetic_energy");
+//  (with take_spread_drop, set for block-averaged series: the sample right after the last slip
+//  sample belongs to the event too when the friction still falls there, dmu > friction_drop_min:
+//  a block mean spreads a drop inside block c over the samples into blocks c and c+1, and the
+//  second may show the kinetic energy already decaying);
 //  5. the recurrence times are the differences between the times of consecutive large events, after
 //     removing the first large event of the window (drop_first) and any event that may go on past the
 //     end of the window (drop_cut: its last slip interval is within merge_gap intervals of the end).
@@ -52,6 +56,7 @@ struct SlipParams {
   double large_friction_drop_min = 3e-4;  // 1
   bool drop_first = true;
   bool drop_cut = true;
+  bool take_spread_drop = false;  // set by the analysis for block means (analysis.interval > 0)
 };
 
 // The per-interval changes of the whole window (one value per interval, rows - 1).
@@ -78,14 +83,15 @@ struct SlipEvents {
   std::vector<std::int64_t> last_interval;
   std::vector<std::int64_t> slip_intervals;  // number of slip intervals in it
   std::vector<double> onset_time;            // time of record first_interval (s)
-  std::vector<double> end_time;              // time of record last_interval + 1 (s)
+  std::vector<double> end_time;              // time of record last_interval + 1 (+ 1 if spread) (s)
   std::vector<double> peak_time;             // time of the largest E_k in the event (s)
   std::vector<double> time;                  // onset_time or peak_time, as chosen (s)
   std::vector<double> friction_drop;
   std::vector<double> kinetic_energy_release;
   std::vector<double> thickness_drop;
   std::vector<std::uint8_t> large;
-  std::vector<std::uint8_t> cut;  // may go on past the end of the window
+  std::vector<std::uint8_t> cut;     // may go on past the end of the window
+  std::vector<std::uint8_t> spread;  // took in the sample after its last slip sample (take_spread_drop)
   std::size_t count() const { return onset_time.size(); }
 };
 

@@ -198,7 +198,7 @@ def fig08_time_series(runs: list[Run], out: Path, formats: list[str], marks: dic
         large = np.asarray(ev["large"]).astype(bool)
         onset = np.asarray(ev["onset_time"]) - r.shear_start_time
         if large.any():
-            a0.plot(onset[large], np.interp(onset[large], tm, mum), "v", color="m" if coarse else "k", ms=3,
+            a0.plot(onset[large], np.interp(onset[large], tm, mum), "v", color="C3" if coarse else "k", ms=3,
                     label="large slip onset")
         if large.any() or coarse:
             a0.legend(loc="lower right")
@@ -431,13 +431,16 @@ def fig04_deformation(runs: list[Run], out: Path, formats: list[str]) -> Figure:
 
 
 def _bracketing_snapshots(r: Run, snaps):
-    """The largest slip event with a snapshot before its onset and one after its end (closest pair)."""
+    """The slip event to show with a snapshot before its onset and one after its end: the largest
+    (by KE release) whose two snapshots are each within one snapshot interval of it, or, if no event
+    is bracketed that closely, the one with the closest pair (largest KE release first)."""
     ev = r.analysis["events"]
     onset = np.asarray(ev["onset_time"])
     end = np.asarray(ev["end_time"])
     dk = np.asarray(ev["kinetic_energy_release"])
     cut = np.asarray(ev["cut"]).astype(bool)
     t = snaps.times
+    spacing = float(np.median(np.diff(t))) if len(t) > 1 else np.inf
     best = None
     for i in np.argsort(-dk):
         if cut[i]:
@@ -447,6 +450,8 @@ def _bracketing_snapshots(r: Run, snaps):
         if len(before) and len(after):
             kb, ka = before[-1], after[0]
             gap = t[ka] - t[kb]
+            if gap - (end[i] - onset[i]) <= 2.0 * spacing * 1.001:
+                return (gap, i, kb, ka)
             if best is None or gap < best[0] * 0.999:
                 best = (gap, i, kb, ka)
     return best

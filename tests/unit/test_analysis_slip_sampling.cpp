@@ -167,11 +167,13 @@ TEST(AnalysisSlipSampling, NoisySawtoothRecoveredAtTheInterval) {
     EXPECT_LE(e.friction_drop[i], NoisySawtooth::drop - rT + tol_mu) << i;
     EXPECT_GE(e.thickness_drop[i], NoisySawtooth::compact * (1.0 - beta - eps) - 2.0 * qT - tol_h) << i;
     EXPECT_LE(e.thickness_drop[i], NoisySawtooth::compact - qT + tol_h) << i;
-    // Kinetic energy K_b - K_a: at most the burst A (a block mean of a decaying burst is below its
-    // peak); at least the mean of block c+1 when the slip starts at the first record of block c:
-    // A e^{-40 dr/tau} (1/40) sum_{i<40} e^{-i dr/tau} = 0.060 A (other phases give more), so 0.05 A.
+    // Kinetic energy, summed over the slip samples (not the spread one): at most the burst A (a block
+    // mean of a decaying burst is below its peak). At least: if sample c (into the block where the slip
+    // starts, m records before its end) is a slip, D F_c > rT + 3e-5 needs F_c = (m - 1.5)/40 > eps,
+    // m >= 6, and K_c - K_0 >= (A/40) sum_{i<6} e^{-i dr/tau} = 0.133 A (a second slip sample only
+    // adds); if only sample c+1 is (m <= 5), K_{c+1} - K_c >= (A/40) (e^{-5 dr/tau} 17.7 - 4.5) = 0.23 A.
     EXPECT_LE(e.kinetic_energy_release[i], NoisySawtooth::burst) << i;
-    EXPECT_GE(e.kinetic_energy_release[i], 0.05 * NoisySawtooth::burst) << i;
+    EXPECT_GE(e.kinetic_energy_release[i], 0.1 * NoisySawtooth::burst) << i;
     dk_min = std::min(dk_min, e.kinetic_energy_release[i]);
     EXPECT_GE(e.slip_intervals[i], 1);
     EXPECT_LE(e.slip_intervals[i], 2);
@@ -217,7 +219,7 @@ TEST(AnalysisSlipSampling, NoisySawtoothRecoveredAtTheInterval) {
   EXPECT_LT(lowest_no_spread, NoisySawtooth::drop * (1.0 - beta - eps) - 2.0 * rT - tol_mu);
   std::printf(
       "noisy sawtooth (%zu cycles, P = %.5g s): 2 ms block means: %zu slip samples, %zu events, drops "
-      "%.4g-%.4g (expected %.4g-%.4g +- %.2g), KE release >= %.3g J (0.05 A = %.3g J), mean recurrence "
+      "%.4g-%.4g (expected %.4g-%.4g +- %.2g), KE release >= %.3g J (0.1 A = %.3g J), mean recurrence "
       "%.6g s (expected %.6g +- %.2g s); %zu events took in the spread sample (without: lowest drop %.4g); "
       "every record: %zu slips, %zu events; 2 ms decimation: %zu slips, "
       "%zu events\n",
@@ -225,7 +227,7 @@ TEST(AnalysisSlipSampling, NoisySawtoothRecoveredAtTheInterval) {
       *std::min_element(e.friction_drop.begin(), e.friction_drop.end()),
       *std::max_element(e.friction_drop.begin(), e.friction_drop.end()),
       NoisySawtooth::drop * (1.0 - beta - eps) - 2.0 * rT, NoisySawtooth::drop - rT, tol_mu, dk_min,
-      0.05 * NoisySawtooth::burst, mean_tr, P, 2.0 * T / static_cast<double>(a.recurrence_time.size()),
+      0.1 * NoisySawtooth::burst, mean_tr, P, 2.0 * T / static_cast<double>(a.recurrence_time.size()),
       static_cast<std::size_t>(std::count(e.spread.begin(), e.spread.end(), std::uint8_t{1})),
       lowest_no_spread, raw.slips.time.size(), raw.events.count(), d.slips.time.size(), d.events.count());
 }

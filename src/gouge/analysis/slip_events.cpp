@@ -89,12 +89,17 @@ SlipAnalysis analyse_slips(std::span<const double> time, std::span<const double>
     const auto r1 = static_cast<std::size_t>(k_end) + 1;  // record at the end
     double dmu = 0.0, dk = 0.0, dh = 0.0;
     if (p.magnitude == EventMagnitude::sum) {
-      std::vector<std::size_t> summed;
-      for (std::size_t q = m; q <= last; ++q) summed.push_back(static_cast<std::size_t>(marked[q]));
-      if (spread) summed.push_back(static_cast<std::size_t>(k_end));
-      for (std::size_t u : summed) {
+      for (std::size_t q = m; q <= last; ++q) {
+        const auto u = static_cast<std::size_t>(marked[q]);
         dmu += c.friction_drop[u];
         dk += c.kinetic_energy_release[u];
+        dh += c.thickness_drop[u];
+      }
+      // The spread sample adds the rest of the drops; its kinetic-energy change (at most the
+      // threshold: the energy rose in the block before) is the decay after the burst, not release.
+      if (spread) {
+        const auto u = static_cast<std::size_t>(k_end);
+        dmu += c.friction_drop[u];
         dh += c.thickness_drop[u];
       }
     } else {

@@ -20,7 +20,8 @@
 //  (with take_spread_drop, set for block-averaged series: the sample right after the last slip
 //  sample belongs to the event too when the friction still falls there, dmu > friction_drop_min:
 //  a block mean spreads a drop inside block c over the samples into blocks c and c+1, and the
-//  second may show the kinetic energy already decaying);
+//  second may show the kinetic energy already decaying; with "sum" it adds its dmu and dh, not its
+//  dK, which is the decay after the burst);
 //  5. the recurrence times are the differences between the times of consecutive large events, after
 //     removing the first large event of the window (drop_first) and any event that may go on past the
 //     end of the window (drop_cut: its last slip interval is within merge_gap intervals of the end).

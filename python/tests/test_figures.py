@@ -67,6 +67,18 @@ def test_figures_without_snapshots_skip_the_maps(tmp_path, gouge):
     assert (d / "figures" / "fig10_ccdf.png").is_file()
 
 
+def test_time_series_of_a_run_analysed_at_an_interval(tmp_path, gouge):
+    """Fig. 8 with analysis.interval > 0: the slip series over the records, and every figure drawn."""
+    from conftest import DTS, FROM, run_gouge
+
+    d = make_run(tmp_path / "interval")
+    run_gouge(gouge, "analyze", d, "--from", FROM, "--set", f"analysis.interval={4 * DTS!r}")
+    p = figures(d, "--formats", "png", "--dpi", "80")
+    assert p.returncode == 0, p.stderr
+    manifest = check_all(d / "figures", ("png",))
+    assert "block means of 4 records" in manifest["fig08"]["shows"], manifest["fig08"]["shows"]
+
+
 def test_refuses_a_run_not_analysed(tmp_path):
     d = make_run(tmp_path / "raw", snapshots=None)
     p = figures(d)

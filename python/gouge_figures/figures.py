@@ -482,11 +482,14 @@ def fig05_stress_slip(runs: list[Run], out: Path, formats: list[str]) -> tuple[F
         pc = _stress_map(ax, snap, vmin=0.0 if vmax else None, vmax=vmax, mask=mask)
         ax.set_xlim((xc - half) * MM, (xc + half) * MM)
         ax.set_ylim((y0 - pad) * MM, (y1 + pad) * MM)
-        ax.set_title(f"{lab} the slip at {float(ev['onset_time'][i]):.4g} s (snapshot t = {snap.time:.4g} s)")
+        t0 = r.shear_start_time if np.isfinite(r.shear_start_time) else 0.0
+        ax.set_title(f"{lab} the slip at {float(ev['onset_time'][i]) - t0:.4g} s of shear "
+                     f"(snapshot at {snap.time - t0:.4g} s of shear)")
         fig.colorbar(pc, ax=ax, label=r"$\sigma_1$ (kPa)", shrink=0.8)
     f = Figure("fig05_stress_slip", style.save(fig, out, "fig05_stress_slip", formats))
-    f.shows = (f"{r.label}: sigma_1 in the middle of the gouge ({2 * half * MM:.0f} mm of it) at {before.time:.4g} s and {after.time:.4g} s, "
-               f"around the slip at {float(ev['onset_time'][i]):.4g} s (KE release "
+    t0 = r.shear_start_time if np.isfinite(r.shear_start_time) else 0.0
+    f.shows = (f"{r.label}: sigma_1 in the middle of the gouge ({2 * half * MM:.0f} mm of it) at {before.time - t0:.4g} s and "
+               f"{after.time - t0:.4g} s of shear, around the slip at {float(ev['onset_time'][i]) - t0:.4g} s of shear (KE release "
                f"{float(ev['kinetic_energy_release'][i]):.3g} J, friction drop {float(ev['friction_drop'][i]):.3g})")
     marks = {r.dir: [(before.time, "o", "Fig. 5a"), (after.time, "*", "Fig. 5b")]}
     return f, marks

@@ -256,34 +256,6 @@ double Stepper::kinetic_energy_half_step() const {
   return ke;
 }
 
-namespace {
-
-// v^{n+1/2} = (c1 v^{n-1/2} + dt f / m) c2 and x^{n+1} = x^n + dt v^{n+1/2} for every node, the
-// prescribed components taken from vsx/vsy (the arithmetic of Stepper::step's full loop).
-template <bool Loads>
-void integrate_nodes(Index n, double dt, double c1, double c2, double gx, double gy, const double* mass,
-                     const double* inv, const double* fex, const double* fey, const std::uint8_t* fixed,
-                     const double* vsx, const double* vsy, const double* fx, const double* fy, double* x,
-                     double* y, double* vx, double* vy) {
-#pragma omp parallel for simd schedule(simd : static) if (n >= parallel_nodes)
-  for (Index i = 0; i < n; ++i) {
-    const double m = mass[i];
-    const double ex = m * gx + (Loads ? fex[i] : 0.0);
-    const double ey = m * gy + (Loads ? fey[i] : 0.0);
-    const double fxi = fx[i] + ex, fyi = fy[i] + ey;
-    const double vxf = (c1 * vx[i] + dt * fxi * inv[i]) * c2;
-    const double vyf = (c1 * vy[i] + dt * fyi * inv[i]) * c2;
-    const double vxn = (fixed[i] & 1) ? vsx[i] : vxf;
-    const double vyn = (fixed[i] & 2) ? vsy[i] : vyf;
-    vx[i] = vxn;
-    vy[i] = vyn;
-    x[i] += dt * vxn;
-    y[i] += dt * vyn;
-  }
-}
-
-}  // namespace
-
 void Stepper::step(bool sample) {
   using clock = std::chrono::steady_clock;
   clock::time_point last;
@@ -346,14 +318,18 @@ void Stepper::step(bool sample) {
   double* vy = state_.vy.data();
   double ext_power = 0.0, reaction_power = 0.0, damping_power = 0.0, kinetic = 0.0;
   // Without damping, gravity or sampling, only the constrained and loaded nodes add to the power
-  // sums: they are summed first (the same arithmetic in the same ascending node order as the full
-  // loop below, on one thread), then every node is updated in a SIMD loop free of reductions and
-  // branches (prescribed components selected). Positions and velocities are bitwise those of the
-  // full loop; on several threads the power sums differ from it by rounding.
+  // sums. Those nodes are done first, with the arithmetic of the full loop below in its ascending
+  // node order (the same sums on one thread), their new velocities and positions kept aside; then
+  // every node takes the free update in a SIMD loop that reads only f, 1/m, v and x (no loads,
+  // masses or prescribed values, no reductions or branches); then the kept values are put back.
+  // Positions and velocities are bitwise those of the full loop; on several threads the power sums
+  // differ from it by rounding.
   if (alpha == 0.0 && gx == 0.0 && gy == 0.0 && !sample) {
-    const double* vsx = vx_set_.data();
-    const double* vsy = vy_set_.data();
-    for (const Index i : special_nodes_) {
+    const std::size_t ns = special_nodes_.size();
+    special_values_.resize(4 * ns);
+    double* kept = special_values_.data();
+    for (std::size_t k = 0; k < ns; ++k) {
+      const Index i = special_nodes_[k];
       const double m = mass[i];
       const double ex = m * gx + (loads ? fex[i] : 0.0);
       const double ey = m * gy + (loads ? fey[i] : 0.0);
@@ -362,26 +338,40 @@ void Stepper::step(bool sample) {
       double vxn = (c1 * vxo + dt * fxi * inv[i]) * c2;
       double vyn = (c1 * vyo + dt * fyi * inv[i]) * c2;
       if (fixed[i] & 1) {
-        vxn = vsx[i];
+        vxn = vx_set_[i];
         const double r = m * (vxn - vxo) / dt + 0.5 * alpha * m * (vxn + vxo) - fxi;
         rx_[i] = r;
         reaction_power += r * 0.5 * (vxo + vxn);
       }
       if (fixed[i] & 2) {
-        vyn = vsy[i];
+        vyn = vy_set_[i];
         const double r = m * (vyn - vyo) / dt + 0.5 * alpha * m * (vyn + vyo) - fyi;
         ry_[i] = r;
         reaction_power += r * 0.5 * (vyo + vyn);
       }
       const double bx = 0.5 * (vxo + vxn), by = 0.5 * (vyo + vyn);
       ext_power += ex * bx + ey * by;
+      kept[4 * k] = vxn;
+      kept[4 * k + 1] = vyn;
+      kept[4 * k + 2] = x[i] + dt * vxn;
+      kept[4 * k + 3] = y[i] + dt * vyn;
     }
-    if (loads) {
-      integrate_nodes<true>(n, dt, c1, c2, gx, gy, mass, inv, fex, fey, fixed, vsx, vsy, fx, fy, x, y, vx,
-                            vy);
-    } else {
-      integrate_nodes<false>(n, dt, c1, c2, gx, gy, mass, inv, fex, fey, fixed, vsx, vsy, fx, fy, x, y, vx,
-                             vy);
+#pragma omp parallel for simd schedule(simd : static) if (n >= parallel_nodes)
+    for (Index i = 0; i < n; ++i) {
+      // The free update of the full loop with zero gravity and no load: f + (m * 0 + 0) = f.
+      const double vxn = (c1 * vx[i] + dt * fx[i] * inv[i]) * c2;
+      const double vyn = (c1 * vy[i] + dt * fy[i] * inv[i]) * c2;
+      vx[i] = vxn;
+      vy[i] = vyn;
+      x[i] += dt * vxn;
+      y[i] += dt * vyn;
+    }
+    for (std::size_t k = 0; k < ns; ++k) {
+      const Index i = special_nodes_[k];
+      vx[i] = kept[4 * k];
+      vy[i] = kept[4 * k + 1];
+      x[i] = kept[4 * k + 2];
+      y[i] = kept[4 * k + 3];
     }
   } else {
 #pragma omp parallel for schedule(static) reduction(+ : ext_power, reaction_power, damping_power, kinetic) \

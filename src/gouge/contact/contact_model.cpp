@@ -196,7 +196,10 @@ void ContactModel::evaluate(const NodeView& view, double dt) {
   }
   last_dt_ = dt;
 
-  // Targets in parallel, each thread a contiguous range (schedule(static)), into its own buffer.
+  // Targets in parallel, each thread a contiguous range of them, into its own buffer; the ranges
+  // hold equal numbers of candidates (the narrow phase's work), not of targets, whose candidates
+  // are spread unevenly (grains first, then plates, foams, bars). Contiguous ranges in thread order
+  // keep the buffers, and so the scatter below, in target order for any thread count.
   current_ ^= 1;
   const int threads = omp_get_max_threads();
   records_.resize(static_cast<std::size_t>(threads));
@@ -205,9 +208,10 @@ void ContactModel::evaluate(const NodeView& view, double dt) {
   std::uint64_t overflows = 0;
 #pragma omp parallel reduction(+ : overflows) if (n > parallel_threshold / 4)
   {
-    std::vector<ContactPoint>& out = records_[static_cast<std::size_t>(omp_get_thread_num())];
-#pragma omp for schedule(static)
-    for (Index t = 0; t < n; ++t) {
+    const int team = omp_get_num_threads(), me = omp_get_thread_num();
+    std::vector<ContactPoint>& out = records_[static_cast<std::size_t>(me)];
+    const Index first = candidate_split(me, team), last = candidate_split(me + 1, team);
+    for (Index t = first; t < last; ++t) {
       if (adjacency_begin_[t] != adjacency_begin_[t + 1]) evaluate_target(t, view, dt, out, overflows);
     }
   }
@@ -234,6 +238,18 @@ void ContactModel::evaluate(const NodeView& view, double dt) {
   }
   potential_ = potential;
   dissipated_ = dissipated;
+}
+
+Index ContactModel::candidate_split(int k, int parts) const {
+  const Index n = ct_.size();
+  if (k <= 0) return 0;
+  if (k >= parts) return n;
+  // The first target whose candidates begin at or after k/parts of them all.
+  const std::uint64_t total = adjacency_begin_[n];
+  const Index goal =
+      static_cast<Index>(total * static_cast<std::uint64_t>(k) / static_cast<std::uint64_t>(parts));
+  const auto it = std::lower_bound(adjacency_begin_.begin(), adjacency_begin_.begin() + n, goal);
+  return static_cast<Index>(it - adjacency_begin_.begin());
 }
 
 double ContactModel::tangential_dissipation(const ContactPoint& p, const NodeView& view, double dt) {

@@ -183,6 +183,8 @@ class ContactModel final : public ForceContributor {
   std::vector<Index> contact_slot_;   // per node: its index in ct_.contact_nodes
   std::array<double, 16> point_s_{};  // s_k of the target points
   std::vector<Index> adjacency_begin_;
+  // First target of part k of `parts` contiguous ranges with equal numbers of candidates.
+  Index candidate_split(int k, int parts) const;
   std::vector<Candidate> adjacency_;
   std::vector<double> x_build_, y_build_;  // contact-node positions at the last build
   std::vector<Frame> frames_;              // valid for the triangles in contactors_

@@ -21,15 +21,7 @@ CompositeSet build_composite_set(const Mesh& mesh, std::span<const Index> body_l
   CompositeSet s;
   s.batches = std::move(order.batches);
   s.element = std::move(order.order);
-  {
-    std::vector<Index> nodes(6 * n);
-    std::vector<std::uint8_t> c(n);
-    for (std::size_t i = 0; i < n; ++i) {
-      for (int k = 0; k < 6; ++k) nodes[6 * i + k] = mesh.tri6[s.element[i]][k];
-      c[i] = colour[s.element[i]];
-    }
-    s.gather = build_node_gather(nodes, 6, c, mesh.node_count());
-  }
+  s.gather = build_node_gather(flat, 6, colour, s.element, mesh.node_count());
   s.force_x.assign(6 * n, 0.0);
   s.force_y.assign(6 * n, 0.0);
   for (auto& v : s.n) v.resize(n);

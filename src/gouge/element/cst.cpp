@@ -24,15 +24,7 @@ CstSet build_cst_set(const Mesh& mesh, std::span<const Index> body_law) {
   CstSet s;
   s.batches = std::move(order.batches);
   s.element = std::move(order.order);
-  {
-    std::vector<Index> nodes(3 * n);
-    std::vector<std::uint8_t> c(n);
-    for (std::size_t i = 0; i < n; ++i) {
-      for (int k = 0; k < 3; ++k) nodes[3 * i + k] = mesh.tri3[s.element[i]][k];
-      c[i] = colour[s.element[i]];
-    }
-    s.gather = build_node_gather(nodes, 3, c, mesh.node_count());
-  }
+  s.gather = build_node_gather(flat, 3, colour, s.element, mesh.node_count());
   s.force_x.assign(3 * n, 0.0);
   s.force_y.assign(3 * n, 0.0);
   for (auto* v : {&s.n0, &s.n1, &s.n2}) v->resize(n);

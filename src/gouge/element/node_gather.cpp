@@ -38,6 +38,19 @@ NodeGather build_node_gather(std::span<const Index> element_nodes, int nodes_per
   return g;
 }
 
+NodeGather build_node_gather(std::span<const Index> element_nodes, int nodes_per_element,
+                             std::span<const std::uint8_t> colour, std::span<const Index> order,
+                             Index node_count) {
+  const std::size_t per = static_cast<std::size_t>(nodes_per_element);
+  std::vector<Index> nodes(order.size() * per);
+  std::vector<std::uint8_t> c(order.size());
+  for (std::size_t i = 0; i < order.size(); ++i) {
+    for (std::size_t k = 0; k < per; ++k) nodes[per * i + k] = element_nodes[per * order[i] + k];
+    c[i] = colour[order[i]];
+  }
+  return build_node_gather(nodes, nodes_per_element, c, node_count);
+}
+
 void NodeGather::add(const double* bx, const double* by, double* fx, double* fy) const {
   const Index m = static_cast<Index>(node.size());
   const Index* b = begin.data();

@@ -31,4 +31,10 @@ struct NodeGather {
 NodeGather build_node_gather(std::span<const Index> element_nodes, int nodes_per_element,
                              std::span<const std::uint8_t> colour, Index node_count);
 
+// The same for a kernel that stores the elements in another order: element_nodes and colour are
+// in mesh order, and the kernel's element i is mesh element order[i].
+NodeGather build_node_gather(std::span<const Index> element_nodes, int nodes_per_element,
+                             std::span<const std::uint8_t> colour, std::span<const Index> order,
+                             Index node_count);
+
 }  // namespace gouge

@@ -316,6 +316,33 @@ void Stepper::step(bool sample) {
   double* y = state_.y.data();
   double* vx = state_.vx.data();
   double* vy = state_.vy.data();
+  // One node's update with loads, gravity, damping and prescribed components: v^{n+1/2} in vxn/vyn,
+  // the mean velocity over the step in bx/by, the reaction power added to `reaction`; returns the
+  // external power. Both integration paths below use it, so that they round alike.
+  auto full_update = [=, this](Index i, double& reaction, double& vxn, double& vyn, double& bx, double& by) {
+    const double m = mass[i];
+    const double ex = m * gx + (loads ? fex[i] : 0.0);
+    const double ey = m * gy + (loads ? fey[i] : 0.0);
+    const double fxi = fx[i] + ex, fyi = fy[i] + ey;
+    const double vxo = vx[i], vyo = vy[i];
+    vxn = (c1 * vxo + dt * fxi * inv[i]) * c2;
+    vyn = (c1 * vyo + dt * fyi * inv[i]) * c2;
+    if (fixed[i] & 1) {
+      vxn = vx_set_[i];
+      const double r = m * (vxn - vxo) / dt + 0.5 * alpha * m * (vxn + vxo) - fxi;
+      rx_[i] = r;
+      reaction += r * 0.5 * (vxo + vxn);
+    }
+    if (fixed[i] & 2) {
+      vyn = vy_set_[i];
+      const double r = m * (vyn - vyo) / dt + 0.5 * alpha * m * (vyn + vyo) - fyi;
+      ry_[i] = r;
+      reaction += r * 0.5 * (vyo + vyn);
+    }
+    bx = 0.5 * (vxo + vxn);
+    by = 0.5 * (vyo + vyn);
+    return ex * bx + ey * by;
+  };
   double ext_power = 0.0, reaction_power = 0.0, damping_power = 0.0, kinetic = 0.0;
   // Without damping, gravity or sampling, only the constrained and loaded nodes add to the power
   // sums. Those nodes are done first, with the arithmetic of the full loop below in its ascending
@@ -330,27 +357,8 @@ void Stepper::step(bool sample) {
     double* kept = special_values_.data();
     for (std::size_t k = 0; k < ns; ++k) {
       const Index i = special_nodes_[k];
-      const double m = mass[i];
-      const double ex = m * gx + (loads ? fex[i] : 0.0);
-      const double ey = m * gy + (loads ? fey[i] : 0.0);
-      const double fxi = fx[i] + ex, fyi = fy[i] + ey;
-      const double vxo = vx[i], vyo = vy[i];
-      double vxn = (c1 * vxo + dt * fxi * inv[i]) * c2;
-      double vyn = (c1 * vyo + dt * fyi * inv[i]) * c2;
-      if (fixed[i] & 1) {
-        vxn = vx_set_[i];
-        const double r = m * (vxn - vxo) / dt + 0.5 * alpha * m * (vxn + vxo) - fxi;
-        rx_[i] = r;
-        reaction_power += r * 0.5 * (vxo + vxn);
-      }
-      if (fixed[i] & 2) {
-        vyn = vy_set_[i];
-        const double r = m * (vyn - vyo) / dt + 0.5 * alpha * m * (vyn + vyo) - fyi;
-        ry_[i] = r;
-        reaction_power += r * 0.5 * (vyo + vyn);
-      }
-      const double bx = 0.5 * (vxo + vxn), by = 0.5 * (vyo + vyn);
-      ext_power += ex * bx + ey * by;
+      double vxn, vyn, bx, by;
+      ext_power += full_update(i, reaction_power, vxn, vyn, bx, by);
       kept[4 * k] = vxn;
       kept[4 * k + 1] = vyn;
       kept[4 * k + 2] = x[i] + dt * vxn;
@@ -378,29 +386,9 @@ void Stepper::step(bool sample) {
     if (n >= parallel_nodes)
     for (Index i = 0; i < n; ++i) {
       const double m = mass[i];
-      const double ex = m * gx + (loads ? fex[i] : 0.0);
-      const double ey = m * gy + (loads ? fey[i] : 0.0);
-      const double fxi = fx[i] + ex, fyi = fy[i] + ey;
-      const double vxo = vx[i], vyo = vy[i];
-      double vxn = (c1 * vxo + dt * fxi * inv[i]) * c2;
-      double vyn = (c1 * vyo + dt * fyi * inv[i]) * c2;
-      if (fixed[i]) {
-        if (fixed[i] & 1) {
-          vxn = vx_set_[i];
-          const double r = m * (vxn - vxo) / dt + 0.5 * alpha * m * (vxn + vxo) - fxi;
-          rx_[i] = r;
-          reaction_power += r * 0.5 * (vxo + vxn);
-        }
-        if (fixed[i] & 2) {
-          vyn = vy_set_[i];
-          const double r = m * (vyn - vyo) / dt + 0.5 * alpha * m * (vyn + vyo) - fyi;
-          ry_[i] = r;
-          reaction_power += r * 0.5 * (vyo + vyn);
-        }
-      }
-      const double bx = 0.5 * (vxo + vxn), by = 0.5 * (vyo + vyn);
+      double vxn, vyn, bx, by;
+      ext_power += full_update(i, reaction_power, vxn, vyn, bx, by);
       const double v2 = bx * bx + by * by;
-      ext_power += ex * bx + ey * by;
       damping_power += alpha * m * v2;
       kinetic += 0.5 * m * v2;
       vx[i] = vxn;

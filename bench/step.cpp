@@ -266,16 +266,16 @@ void print_tables() {
     std::printf("%s: memory after set-up: resident %.1f MiB, peak (maxrss) %.1f MiB\n", name.c_str(),
                 p->rss_after_prepare_mb, p->max_rss_after_prepare_mb);
   }
-  std::printf("\n%-6s %3s %9s %12s %12s %12s %8s %8s\n", "preset", "thr", "ms/step", "elem-st/s",
-              "contact-st/s", "point-st/s", "points", "speedup");
+  std::printf("\n%-6s %3s %9s %12s %12s %12s %8s %9s %10s %8s\n", "preset", "thr", "ms/step", "elem-st/s",
+              "contact-st/s", "point-st/s", "points", "pairs", "candidates", "speedup");
   for (const Result& r : results) {
     double base = 0.0;
     for (const Result& q : results) {
       if (q.preset == r.preset && q.threads == 1) base = q.ms_per_step;
     }
     const double per_s = 1e3 / r.ms_per_step;
-    std::printf("%-6s %3d %9.3f %12.3e %12.1f %12.3e %8.0f %8.2f\n", r.preset.c_str(), r.threads,
-                r.ms_per_step, r.elements * per_s, per_s, r.points * per_s, r.points,
+    std::printf("%-6s %3d %9.3f %12.3e %12.1f %12.3e %8.0f %9.0f %10.0f %8.2f\n", r.preset.c_str(), r.threads,
+                r.ms_per_step, r.elements * per_s, per_s, r.points * per_s, r.points, r.pairs, r.candidates,
                 base > 0.0 ? base / r.ms_per_step : 0.0);
   }
   std::printf("\nphase breakdown, ms per step (share of the step)\n%-6s %3s", "preset", "thr");

@@ -37,11 +37,7 @@ ContactModel::ContactModel(const Mesh& mesh, double thickness, const ContactPara
   body_kind_.resize(mesh.bodies.size());
   for (std::size_t b = 0; b < mesh.bodies.size(); ++b)
     body_kind_[b] = static_cast<std::uint8_t>(mesh.bodies[b].kind);
-  const std::size_t points = static_cast<std::size_t>(ct_.boundary_edge_count()) * params_.points_per_edge;
-  for (int i = 0; i < 2; ++i) {
-    history_count_[i].assign(points, 0);
-    history_[i].resize(points * history_slots);
-  }
+  point_count_ = static_cast<std::size_t>(ct_.boundary_edge_count()) * params_.points_per_edge;
   frames_.resize(ct_.size());
   contact_slot_.assign(mesh.node_count(), 0);
   for (Index k = 0; k < ct_.contact_nodes.size(); ++k) contact_slot_[ct_.contact_nodes[k]] = k;
@@ -179,7 +175,7 @@ void ContactModel::evaluate(const NodeView& view, double dt) {
     const double g11 = x[t[1]] - x0, g12 = x[t[2]] - x0;
     const double g21 = y[t[1]] - y0, g22 = y[t[2]] - y0;
     const double inv = 1.0 / (g11 * g22 - g12 * g21);
-    frames_[i] = {x0, y0, g22 * inv, -g12 * inv, -g21 * inv, g11 * inv};
+    frames_[i] = {x0, y0, g22 * inv, -g12 * inv, -g21 * inv, g11 * inv, t};
   }
 
   // Frictional work, by the trapezoidal rule of the Stepper's ledger: step m's tangential forces do
@@ -190,8 +186,19 @@ void ContactModel::evaluate(const NodeView& view, double dt) {
     dissipated = restored_pending_;
     restored_ = false;
   } else {
-    for (const auto& buffer : records_) {
-      for (const ContactPoint& p : buffer) dissipated += tangential_dissipation(p, view, dt);
+    // Each record's half computed in parallel (random reads of the velocities), summed in order.
+    const std::size_t nb = records_.size();
+    std::size_t total = 0;
+    for (const auto& buffer : records_) total += buffer.size();
+    work_.resize(nb);
+#pragma omp parallel for schedule(static, 1) if (total > parallel_threshold)
+    for (std::size_t b = 0; b < nb; ++b) {
+      work_[b].resize(records_[b].size());
+      for (std::size_t i = 0; i < records_[b].size(); ++i)
+        work_[b][i] = tangential_dissipation(records_[b][i], view, dt);
+    }
+    for (std::size_t b = 0; b < nb; ++b) {
+      for (std::size_t i = 0; i < records_[b].size(); ++i) dissipated += work_[b][i];
     }
   }
   last_dt_ = dt;
@@ -200,29 +207,55 @@ void ContactModel::evaluate(const NodeView& view, double dt) {
   // hold equal numbers of candidates (the narrow phase's work), not of targets, whose candidates
   // are spread unevenly (grains first, then plates, foams, bars). Contiguous ranges in thread order
   // keep the buffers, and so the scatter below, in target order for any thread count.
-  current_ ^= 1;
   const int threads = omp_get_max_threads();
   records_.resize(static_cast<std::size_t>(threads));
+  history_new_.resize(static_cast<std::size_t>(threads));
+  work_.resize(static_cast<std::size_t>(threads));
   for (auto& r : records_) r.clear();
-  std::fill(history_count_[current_].begin(), history_count_[current_].end(), std::uint8_t{0});
+  for (auto& h : history_new_) h.clear();
+  for (auto& w : work_) w.clear();
   std::uint64_t overflows = 0;
+  const Index ppe = static_cast<Index>(params_.points_per_edge);
 #pragma omp parallel reduction(+ : overflows) if (n > parallel_threshold / 4)
   {
     const int team = omp_get_num_threads(), me = omp_get_thread_num();
     std::vector<ContactPoint>& out = records_[static_cast<std::size_t>(me)];
+    std::vector<History>& history_out = history_new_[static_cast<std::size_t>(me)];
+    std::vector<double>& work = work_[static_cast<std::size_t>(me)];
     const Index first = candidate_split(me, team), last = candidate_split(me + 1, team);
+    // The last evaluation's entries of this range start at its first target's first point.
+    const Index first_point = ct_.edge_begin[first] * ppe;
+    const History* old_end = history_.data() + history_.size();
+    const History* old = std::partition_point(static_cast<const History*>(history_.data()), old_end,
+                                              [&](const History& h) { return h.point < first_point; });
+    // The contactor frames are read at random (the candidates of a target are its neighbours in
+    // space, not in memory): they are prefetched a fixed number of candidates ahead, so that their
+    // cache misses overlap instead of stalling the narrow phase one by one.
+    constexpr Index prefetch_ahead = 48;
+    const Index candidates_end = adjacency_begin_[last];
+    Index prefetched = adjacency_begin_[first];
     for (Index t = first; t < last; ++t) {
-      if (adjacency_begin_[t] != adjacency_begin_[t + 1]) evaluate_target(t, view, dt, out, overflows);
+      const Index goal = std::min(adjacency_begin_[t + 1] + prefetch_ahead, candidates_end);
+      for (; prefetched < goal; ++prefetched) {
+        __builtin_prefetch(&frames_[adjacency_[prefetched].triangle]);
+      }
+      if (adjacency_begin_[t] != adjacency_begin_[t + 1])
+        evaluate_target(t, view, dt, old, old_end, out, history_out, overflows);
     }
+    // The early half of each new record's frictional work (velocities of this call).
+    for (const ContactPoint& p : out) work.push_back(tangential_dissipation(p, view, dt));
   }
   history_overflows_ += overflows;
+  history_.clear();
+  for (const auto& h : history_new_) history_.insert(history_.end(), h.begin(), h.end());
 
   // Deterministic scatter in target order.
   double* fx = view.fx;
   double* fy = view.fy;
   double potential = 0.0;
-  for (const auto& buffer : records_) {
-    for (const ContactPoint& p : buffer) {
+  for (std::size_t b = 0; b < records_.size(); ++b) {
+    for (std::size_t k = 0; k < records_[b].size(); ++k) {
+      const ContactPoint& p = records_[b][k];
       const double wa = 1.0 - p.s, wb = p.s;
       fx[p.a] += wa * p.force.x;
       fy[p.a] += wa * p.force.y;
@@ -233,7 +266,7 @@ void ContactModel::evaluate(const NodeView& view, double dt) {
         fy[p.c[i]] -= p.lambda[i] * p.force.y;
       }
       potential += p.energy;
-      dissipated += tangential_dissipation(p, view, dt);
+      dissipated += work_[b][k];
     }
   }
   potential_ = potential;
@@ -330,8 +363,9 @@ Index ContactModel::deepest_containing3(const double* px, const double* py, Inde
   return h;
 }
 
-void ContactModel::evaluate_target(Index t, const NodeView& view, double dt, std::vector<ContactPoint>& out,
-                                   std::uint64_t& overflows) {
+void ContactModel::evaluate_target(Index t, const NodeView& view, double dt, const History*& old,
+                                   const History* old_end, std::vector<ContactPoint>& out,
+                                   std::vector<History>& history_out, std::uint64_t& overflows) {
   const double* x = view.x;
   const double* y = view.y;
   const double* vx = view.vx;
@@ -342,10 +376,13 @@ void ContactModel::evaluate_target(Index t, const NodeView& view, double dt, std
   const Index point_base = first_edge * static_cast<Index>(ppe);
   const int npoints = edges * ppe;
 
-  const std::uint8_t* count_old = history_count_[current_ ^ 1].data();
-  const History* hist_old = history_[current_ ^ 1].data();
-  std::uint8_t* count_new = history_count_[current_].data();
-  History* hist_new = history_[current_].data();
+  // This target's entries of the last evaluation: [old_first, old).
+  const Index point_end = point_base + static_cast<Index>(npoints);
+  while (old != old_end && old->point < point_base) ++old;
+  const History* const old_first = old;
+  while (old != old_end && old->point < point_end) ++old;
+  const History* const old_last = old;
+  std::uint8_t written[max_points_per_triangle] = {};  // entries written per point of this target
   const Index adj_begin = adjacency_begin_[t], adj_end = adjacency_begin_[t + 1];
 
   // The target points of this triangle, edge by edge.
@@ -389,8 +426,8 @@ void ContactModel::evaluate_target(Index t, const NodeView& view, double dt, std
     for (int p = 0; p < npoints; ++p) {
       if (!(best[p] > 0.0)) continue;
       const Index c = best_c[p];
-      const Tri3& cn = ct_.nodes[c];
-      const Frame f = frames_[c];
+      const Frame& f = frames_[c];
+      const Tri3& cn = f.nodes;
       const double dx = px[p] - f.x0, dy = py[p] - f.y0;
       const double l1 = f.a * dx + f.b * dy;
       const double l2 = f.c * dx + f.d * dy;
@@ -418,15 +455,14 @@ void ContactModel::evaluate_target(Index t, const NodeView& view, double dt, std
       Vec2 ref_edge = edge;
       double ref_length = lc;
       double slip = 0.0;
-      for (int j = 0; j < count_old[point]; ++j) {
-        const History& old = hist_old[static_cast<std::size_t>(point) * history_slots + j];
-        if (old.body != body) continue;
-        slip = old.slip;
-        if (old.edge != reference) {
-          const Vec2 old_edge = edge_vector(old.edge, x, y);
+      for (const History* o = old_first; o != old_last; ++o) {
+        if (o->point != point || o->body != body) continue;  // (point, body) is unique in a list
+        slip = o->slip;
+        if (o->edge != reference) {
+          const Vec2 old_edge = edge_vector(o->edge, x, y);
           const double old_length = norm(old_edge);
-          if (!is_boundary_edge(reference) && is_boundary_edge(old.edge)) {
-            reference = old.edge;
+          if (!is_boundary_edge(reference) && is_boundary_edge(o->edge)) {
+            reference = o->edge;
             ref_edge = old_edge;
             ref_length = old_length;
           } else {
@@ -445,10 +481,9 @@ void ContactModel::evaluate_target(Index t, const NodeView& view, double dt, std
       const double kt = area * penalty * th / ref_length;
       const FrictionUpdate fr = friction_update(slip, slip_rate, dt, kt, mu * fn);
 
-      const std::uint8_t used = count_new[point];
-      if (used < history_slots) {
-        hist_new[static_cast<std::size_t>(point) * history_slots + used] = {body, reference, fr.slip};
-        count_new[point] = static_cast<std::uint8_t>(used + 1);
+      if (written[p] < history_slots) {
+        history_out.push_back({point, body, reference, fr.slip});
+        ++written[p];
       } else {
         ++overflows;
       }
@@ -490,18 +525,18 @@ void ContactModel::save(Blob& blob, const NodeView* view) const {
   }
   blob.ints["contact_pairs"] = std::move(pairs);
   blob.ints["contact_built"] = {built_ ? 1 : 0};
-  const std::vector<std::uint8_t>& count = history_count_[current_];
-  const std::vector<History>& slots = history_[current_];
+  // By point, each point's entries in the order written (the order of the earlier fixed-slot
+  // layout, so the files are the same).
+  std::vector<History> sorted = history_;
+  std::stable_sort(sorted.begin(), sorted.end(),
+                   [](const History& a, const History& b) { return a.point < b.point; });
   std::vector<std::int64_t> point, body, edge;
   std::vector<double> slip;
-  for (std::size_t p = 0; p < count.size(); ++p) {
-    for (int j = 0; j < count[p]; ++j) {
-      const History& h = slots[p * history_slots + static_cast<std::size_t>(j)];
-      point.push_back(static_cast<std::int64_t>(p));
-      body.push_back(h.body);
-      edge.push_back(h.edge);
-      slip.push_back(h.slip);
-    }
+  for (const History& h : sorted) {
+    point.push_back(h.point);
+    body.push_back(h.body);
+    edge.push_back(h.edge);
+    slip.push_back(h.slip);
   }
   blob.ints["contact_history_point"] = std::move(point);
   blob.ints["contact_history_body"] = std::move(body);
@@ -510,7 +545,7 @@ void ContactModel::save(Blob& blob, const NodeView* view) const {
   blob.ints["contact_counters"] = {static_cast<std::int64_t>(evaluations_),
                                    static_cast<std::int64_t>(rebuilds_),
                                    static_cast<std::int64_t>(history_overflows_),
-                                   static_cast<std::int64_t>(count.size()), params_.points_per_edge};
+                                   static_cast<std::int64_t>(point_count_), params_.points_per_edge};
 }
 
 void ContactModel::restore(const Blob& blob) {
@@ -519,7 +554,7 @@ void ContactModel::restore(const Blob& blob) {
   const auto& body = blob.get_ints("contact_history_body");
   const auto& edge = blob.get_ints("contact_history_edge");
   const auto& slip = blob.get_doubles("contact_history_slip");
-  const std::size_t points = history_count_[0].size();
+  const std::size_t points = point_count_;
   if (counters.size() != 5 || counters[3] != static_cast<std::int64_t>(points) ||
       counters[4] != params_.points_per_edge) {
     fail("checkpoint: the contact history does not fit this model ({} target points, {} per edge)", points,
@@ -528,19 +563,22 @@ void ContactModel::restore(const Blob& blob) {
   if (body.size() != point.size() || edge.size() != point.size() || slip.size() != point.size()) {
     fail("checkpoint: the contact history arrays have different lengths");
   }
-  const int target = current_;
-  std::fill(history_count_[target].begin(), history_count_[target].end(), 0);
+  history_.clear();
   for (std::size_t k = 0; k < point.size(); ++k) {
     const std::int64_t p = point[k];
     if (p < 0 || static_cast<std::size_t>(p) >= points || body[k] < 0 || edge[k] < 0 ||
         static_cast<std::size_t>(edge[k] / 4) >= ct_.size() || edge[k] % 4 > 2) {
       fail("checkpoint: contact history entry {} is out of range", k);
     }
-    std::uint8_t& c = history_count_[target][static_cast<std::size_t>(p)];
-    if (c >= history_slots) fail("checkpoint: contact history point {} has too many entries", p);
-    history_[target][static_cast<std::size_t>(p) * history_slots + c] = {
-        static_cast<Index>(body[k]), static_cast<Index>(edge[k]), slip[k]};
-    ++c;
+    history_.push_back(
+        {static_cast<Index>(p), static_cast<Index>(body[k]), static_cast<Index>(edge[k]), slip[k]});
+  }
+  // Target order (by point), and at most history_slots entries per point.
+  std::stable_sort(history_.begin(), history_.end(),
+                   [](const History& a, const History& b) { return a.point < b.point; });
+  for (std::size_t k = history_slots; k < history_.size(); ++k) {
+    if (history_[k].point == history_[k - history_slots].point)
+      fail("checkpoint: contact history point {} has too many entries", history_[k].point);
   }
   evaluations_ = static_cast<std::uint64_t>(counters[0]);
   rebuilds_ = static_cast<std::uint64_t>(counters[1]);

@@ -145,16 +145,20 @@ class ContactModel final : public ForceContributor {
   static constexpr int history_slots = 4;  // contactor bodies remembered per target point
 
  private:
-  struct Frame {  // contactor geometry of one step: vertex 0 and G^-1, G = [x1 - x0 | x2 - x0]
+  // Contactor geometry of one step: vertex 0 and G^-1, G = [x1 - x0 | x2 - x0], and the
+  // triangle's nodes: one cache line, the narrow phase's only random read per candidate.
+  struct alignas(64) Frame {
     double x0, y0, a, b, c, d;
+    Tri3 nodes;
   };
   struct Candidate {
     Index triangle;
     Index body;
   };
   struct History {
-    Index body = 0;
-    Index edge = 0;  // 4 * contactor triangle + vertex opposite the contacting edge
+    Index point = 0;  // target point: points_per_edge * (boundary edge) + k
+    Index body = 0;   // contactor body
+    Index edge = 0;   // 4 * contactor triangle + vertex opposite the contacting edge
     double slip = 0.0;
   };
 
@@ -170,7 +174,9 @@ class ContactModel final : public ForceContributor {
   static double tangential_dissipation(const ContactPoint& p, const NodeView& view, double dt);
   void rebuild(const double* x, const double* y);
   bool needs_rebuild(const double* x, const double* y) const;
-  void evaluate_target(Index t, const NodeView& view, double dt, std::vector<ContactPoint>& out,
+  // old: the thread's position in history_ (advanced past this target's entries); old_end: its end.
+  void evaluate_target(Index t, const NodeView& view, double dt, const History*& old, const History* old_end,
+                       std::vector<ContactPoint>& out, std::vector<History>& history_out,
                        std::uint64_t& overflows);
 
   double thickness_;
@@ -190,12 +196,17 @@ class ContactModel final : public ForceContributor {
   std::vector<Frame> frames_;              // valid for the triangles in contactors_
   std::vector<Index> contactors_;          // contact triangles that are a contactor of some candidate
   std::vector<std::uint8_t> body_kind_;    // per body
-  // Friction history, double-buffered: history_count_[i][p] slots of point p are valid in
-  // history_[i][p * history_slots + j]. current_ selects the buffer written by the last evaluation.
-  std::array<std::vector<std::uint8_t>, 2> history_count_;
-  std::array<std::vector<History>, 2> history_;
-  int current_ = 0;
+  // Friction history of the last evaluation: one entry per (target point, contactor body) in
+  // contact, in target order (the entries of one target together, as written: contactor body by
+  // body, point by point), at most history_slots per point. Compact, so that the narrow phase
+  // reads it in order instead of one cache line per active point scattered over every target point
+  // of the model. Each thread writes its own list (history_new_), joined in thread order, i.e.
+  // target order, at the end of the evaluation.
+  std::vector<History> history_;
+  std::vector<std::vector<History>> history_new_;   // per thread
+  std::size_t point_count_ = 0;                     // target points of the model
   std::vector<std::vector<ContactPoint>> records_;  // per thread, in target order
+  std::vector<std::vector<double>> work_;           // per record: a half of its frictional work (J)
   double potential_ = 0.0, dissipated_ = 0.0;
   std::uint64_t evaluations_ = 0, rebuilds_ = 0, history_overflows_ = 0;
   bool built_ = false;

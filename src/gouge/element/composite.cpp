@@ -1,6 +1,8 @@
 #include "gouge/element/composite.hpp"
 
 #include <algorithm>
+#include <cmath>
+#include <cstring>
 
 #include "gouge/element/colouring.hpp"
 #include "gouge/element/cst.hpp"
@@ -21,30 +23,33 @@ CompositeSet build_composite_set(const Mesh& mesh, std::span<const Index> body_l
   CompositeSet s;
   s.batches = std::move(order.batches);
   s.element = std::move(order.order);
+  s.count = n;
   s.gather = build_node_gather(flat, 6, colour, s.element, mesh.node_count());
-  s.force_x.assign(6 * n, 0.0);
-  s.force_y.assign(6 * n, 0.0);
-  for (auto& v : s.n) v.resize(n);
-  for (auto& v : s.gi) v.resize(n);
-  for (auto& v : s.sub_area0) v.resize(n);
-  s.area0.resize(n);
-  for (std::size_t i = 0; i < n; ++i) {
-    const Tri6& t = mesh.tri6[s.element[i]];
-    for (int k = 0; k < 6; ++k) s.n[k][i] = t[k];
+  // The gather's slots are numbered k * n + i: renumber them to the blocked layout.
+  for (Index& slot : s.gather.slot) slot = static_cast<Index>(CompositeSet::slot(slot / n, slot % n));
+  const std::size_t nb = (n + CompositeSet::lanes - 1) / CompositeSet::lanes;
+  s.blocks.resize(nb);
+  s.force_x.assign(6 * CompositeSet::lanes * nb, 0.0);
+  s.force_y.assign(6 * CompositeSet::lanes * nb, 0.0);
+  for (std::size_t i = 0; i < nb * CompositeSet::lanes; ++i) {
+    CompositeSet::Block& b = s.blocks[i / CompositeSet::lanes];
+    const std::size_t l = i % CompositeSet::lanes;
+    const Tri6& t = mesh.tri6[s.element[std::min(i, n - 1)]];
+    for (int k = 0; k < 6; ++k) b.n[k][l] = t[k];
     double total = 0.0;
     for (int sub = 0; sub < 4; ++sub) {
       const auto& st = composite_sub_triangles[sub];
       const Vec2 p0 = mesh.reference(t[st[0]]), p1 = mesh.reference(t[st[1]]), p2 = mesh.reference(t[st[2]]);
       const Mat2 g0 = Mat2::from_columns(p1 - p0, p2 - p0);
       const Mat2 gi = inverse(g0);
-      s.gi[4 * sub + 0][i] = gi.xx;
-      s.gi[4 * sub + 1][i] = gi.xy;
-      s.gi[4 * sub + 2][i] = gi.yx;
-      s.gi[4 * sub + 3][i] = gi.yy;
-      s.sub_area0[sub][i] = 0.5 * det(g0);
+      b.gi[4 * sub + 0][l] = gi.xx;
+      b.gi[4 * sub + 1][l] = gi.xy;
+      b.gi[4 * sub + 2][l] = gi.yx;
+      b.gi[4 * sub + 3][l] = gi.yy;
+      b.sub_area0[sub][l] = 0.5 * det(g0);
       total += 0.5 * det(g0);
     }
-    s.area0[i] = total;
+    b.area0[l] = total;
   }
   return s;
 }
@@ -63,14 +68,14 @@ struct SubKinematics {
 inline void gather(const CompositeSet& s, unsigned i, const NodeView& v, Vec2 p[6], Vec2 u[6],
                    bool velocities) {
   for (int k = 0; k < 6; ++k) {
-    const Index nk = s.n[k][i];
+    const Index nk = s.node(k, i);
     p[k] = {v.x[nk], v.y[nk]};
     if (velocities) u[k] = {v.vx[nk], v.vy[nk]};
   }
 }
 
 inline Mat2 sub_gi(const CompositeSet& s, int sub, unsigned i) {
-  return {s.gi[4 * sub][i], s.gi[4 * sub + 1][i], s.gi[4 * sub + 2][i], s.gi[4 * sub + 3][i]};
+  return {s.gi(4 * sub, i), s.gi(4 * sub + 1, i), s.gi(4 * sub + 2, i), s.gi(4 * sub + 3, i)};
 }
 
 // Kinematics of the four sub-triangles and Jbar; returns Jbar. The rates D_s and the weights of
@@ -86,7 +91,7 @@ inline double composite_kinematics(const CompositeSet& s, unsigned i, const Vec2
     q.p[2] = p[st[2]];
     q.f = deformation_gradient(q.p[0], q.p[1], q.p[2], sub_gi(s, sub, i));
     q.j = det(q.f);
-    q.area = q.j * s.sub_area0[sub][i];
+    q.area = q.j * s.sub_area0(sub, i);
     area += q.area;
     if (viscous) {
       const Vec2 m0 = q.p[0] - lag * u[st[0]], m1 = q.p[1] - lag * u[st[1]], m2 = q.p[2] - lag * u[st[2]];
@@ -97,7 +102,7 @@ inline double composite_kinematics(const CompositeSet& s, unsigned i, const Vec2
     }
   }
   tr_dbar = viscous ? tr_weighted / area_mid : 0.0;
-  return area / s.area0[i];
+  return area / s.area0(i);
 }
 
 // Cauchy stress of sub-triangle q given the shared volumetric stress g and trace of Dbar.
@@ -141,26 +146,36 @@ double composite_batch_viscous(const CompositeSet& s, const ElementBatch& batch,
       f[st[1]] += fs[1];
       f[st[2]] += fs[2];
     }
-    const std::size_t n = s.size();
     for (std::size_t kk = 0; kk < 6; ++kk) {
-      s.force_x[kk * n + i] = f[kk].x;
-      s.force_y[kk * n + i] = f[kk].y;
+      s.force_x[CompositeSet::slot(kk, i)] = f[kk].x;
+      s.force_y[CompositeSet::slot(kk, i)] = f[kk].y;
     }
   }
   return power;
 }
 
-// Elastic batches, vectorised (SIMD lanes over elements: gathered node positions, structure-of-
-// arrays reference data), into the force slots. The arithmetic is that of the element-by-element
-// form (sub_stress, triangle_nodal_forces, the per-element sums in sub-triangle order), operation
-// for operation (compiled without contraction, see src/CMakeLists.txt), so the forces are bitwise
-// the same.
+// Elastic batches, vectorised: the four lanes of a block (CompositeSet::Block) in one 4-wide
+// vector (GCC/Clang vector extension; AVX2 with -march=x86-64-v3), node positions gathered. The
+// arithmetic is that of the element-by-element form (sub_stress, triangle_nodal_forces, the
+// per-element sums in sub-triangle order), operation for operation and lane by lane (compiled
+// without contraction, see src/CMakeLists.txt), so the forces are bitwise the same.
+using v4d = double __attribute__((vector_size(32)));
+static_assert(CompositeSet::lanes == 4);
+
+[[gnu::always_inline]] inline v4d load4(const std::array<double, 4>& a) {
+  v4d v;
+  std::memcpy(&v, a.data(), sizeof v);
+  return v;
+}
+[[gnu::always_inline]] inline v4d gather4(const double* x, const std::array<Index, 4>& n) {
+  return v4d{x[n[0]], x[n[1]], x[n[2]], x[n[3]]};
+}
+
 // Kinematics of one sub-triangle (x0, x1, x2): F = G G0^-1 with G = [x1 - x0 | x2 - x0], J = det F.
-[[gnu::always_inline]] inline void sub_kinematics(double x0, double y0, double x1, double y1, double x2,
-                                                  double y2, double gxx, double gxy, double gyx, double gyy,
-                                                  double& fxx, double& fxy, double& fyx, double& fyy,
-                                                  double& j) {
-  const double e1x = x1 - x0, e1y = y1 - y0, e2x = x2 - x0, e2y = y2 - y0;
+[[gnu::always_inline]] inline void sub_kinematics(v4d x0, v4d y0, v4d x1, v4d y1, v4d x2, v4d y2, v4d gxx,
+                                                  v4d gxy, v4d gyx, v4d gyy, v4d& fxx, v4d& fxy, v4d& fyx,
+                                                  v4d& fyy, v4d& j) {
+  const v4d e1x = x1 - x0, e1y = y1 - y0, e2x = x2 - x0, e2y = y2 - y0;
   fxx = e1x * gxx + e2x * gyx;
   fxy = e1x * gxy + e2x * gyy;
   fyx = e1y * gxx + e2y * gyx;
@@ -170,19 +185,18 @@ double composite_batch_viscous(const CompositeSet& s, const ElementBatch& batch,
 
 // Forces (t/2) sigma n_jk on the vertices of one sub-triangle, sigma = (mu/J)(B - I) + g I with
 // B = F F^T (B_xy = B_yx bitwise, so sigma is symmetric), n_jk = (y_k - y_j, x_j - x_k).
-[[gnu::always_inline]] inline void sub_forces(double x0, double y0, double x1, double y1, double x2,
-                                              double y2, double fxx, double fxy, double fyx, double fyy,
-                                              double j, double mu, double g, double half_t, double& f0x,
-                                              double& f0y, double& f1x, double& f1y, double& f2x,
-                                              double& f2y) {
-  const double bxx = fxx * fxx + fxy * fxy;
-  const double bxy = fxx * fyx + fxy * fyy;
-  const double byy = fyx * fyx + fyy * fyy;
-  const double m = mu / j;
-  const double sxx = m * (bxx - 1.0) + g, sxy = m * bxy, syy = m * (byy - 1.0) + g;
-  const double n12x = y2 - y1, n12y = x1 - x2;
-  const double n20x = y0 - y2, n20y = x2 - x0;
-  const double n01x = y1 - y0, n01y = x0 - x1;
+[[gnu::always_inline]] inline void sub_forces(v4d x0, v4d y0, v4d x1, v4d y1, v4d x2, v4d y2, v4d fxx,
+                                              v4d fxy, v4d fyx, v4d fyy, v4d j, double mu, v4d g,
+                                              double half_t, v4d& f0x, v4d& f0y, v4d& f1x, v4d& f1y, v4d& f2x,
+                                              v4d& f2y) {
+  const v4d bxx = fxx * fxx + fxy * fxy;
+  const v4d bxy = fxx * fyx + fxy * fyy;
+  const v4d byy = fyx * fyx + fyy * fyy;
+  const v4d m = mu / j;
+  const v4d sxx = m * (bxx - 1.0) + g, sxy = m * bxy, syy = m * (byy - 1.0) + g;
+  const v4d n12x = y2 - y1, n12y = x1 - x2;
+  const v4d n20x = y0 - y2, n20y = x2 - x0;
+  const v4d n01x = y1 - y0, n01y = x0 - x1;
   f0x = half_t * (sxx * n12x + sxy * n12y);
   f0y = half_t * (sxy * n12x + syy * n12y);
   f1x = half_t * (sxx * n20x + sxy * n20y);
@@ -191,93 +205,120 @@ double composite_batch_viscous(const CompositeSet& s, const ElementBatch& batch,
   f2y = half_t * (sxy * n01x + syy * n01y);
 }
 
+// volumetric_stress<Law> (material/constitutive.hpp) lane by lane.
+template <StressLaw Law>
+[[gnu::always_inline]] inline v4d volumetric_stress4(double lambda, v4d j) {
+  if constexpr (Law == StressLaw::munjiza) {
+    return 0.5 * lambda * (j - 1.0 / j);
+  } else if constexpr (Law == StressLaw::y_compat) {
+    return lambda * (j - 1.0 / j);
+  } else {
+    const v4d lj{std::log(j[0]), std::log(j[1]), std::log(j[2]), std::log(j[3])};
+    return lambda * lj / j;
+  }
+}
+
+// The four elements of block b: their forces in e[node][lane] (x) and e[6 + node][lane] (y).
+template <StressLaw Law>
+[[gnu::always_inline]] inline void composite_block_elastic(const CompositeSet::Block& b, const double* x,
+                                                           const double* y, double mu, double lambda,
+                                                           double half_t, v4d e[12]) {
+  const v4d x0 = gather4(x, b.n[0]), x1 = gather4(x, b.n[1]), x2 = gather4(x, b.n[2]),
+            x3 = gather4(x, b.n[3]), x4 = gather4(x, b.n[4]), x5 = gather4(x, b.n[5]);
+  const v4d y0 = gather4(y, b.n[0]), y1 = gather4(y, b.n[1]), y2 = gather4(y, b.n[2]),
+            y3 = gather4(y, b.n[3]), y4 = gather4(y, b.n[4]), y5 = gather4(y, b.n[5]);
+  // Sub-triangles (0, 3, 5), (3, 1, 4), (5, 4, 2), (3, 4, 5) (composite_sub_triangles).
+  v4d fa[4], fb[4], fc[4], fd[4], j[4];
+  sub_kinematics(x0, y0, x3, y3, x5, y5, load4(b.gi[0]), load4(b.gi[1]), load4(b.gi[2]), load4(b.gi[3]),
+                 fa[0], fb[0], fc[0], fd[0], j[0]);
+  sub_kinematics(x3, y3, x1, y1, x4, y4, load4(b.gi[4]), load4(b.gi[5]), load4(b.gi[6]), load4(b.gi[7]),
+                 fa[1], fb[1], fc[1], fd[1], j[1]);
+  sub_kinematics(x5, y5, x4, y4, x2, y2, load4(b.gi[8]), load4(b.gi[9]), load4(b.gi[10]), load4(b.gi[11]),
+                 fa[2], fb[2], fc[2], fd[2], j[2]);
+  sub_kinematics(x3, y3, x4, y4, x5, y5, load4(b.gi[12]), load4(b.gi[13]), load4(b.gi[14]), load4(b.gi[15]),
+                 fa[3], fb[3], fc[3], fd[3], j[3]);
+  v4d area = {0.0, 0.0, 0.0, 0.0};
+  area += j[0] * load4(b.sub_area0[0]);
+  area += j[1] * load4(b.sub_area0[1]);
+  area += j[2] * load4(b.sub_area0[2]);
+  area += j[3] * load4(b.sub_area0[3]);
+  const v4d g = volumetric_stress4<Law>(lambda, area / load4(b.area0));
+  v4d s0x, s0y, s1x, s1y, s2x, s2y;
+  const v4d zero = {0.0, 0.0, 0.0, 0.0};
+  // Per-node sums in sub-triangle order, each from 0 (as the element-by-element form).
+  sub_forces(x0, y0, x3, y3, x5, y5, fa[0], fb[0], fc[0], fd[0], j[0], mu, g, half_t, s0x, s0y, s1x, s1y, s2x,
+             s2y);
+  v4d e0x = zero + s0x, e0y = zero + s0y, e3x = zero + s1x, e3y = zero + s1y, e5x = zero + s2x,
+      e5y = zero + s2y;
+  sub_forces(x3, y3, x1, y1, x4, y4, fa[1], fb[1], fc[1], fd[1], j[1], mu, g, half_t, s0x, s0y, s1x, s1y, s2x,
+             s2y);
+  e3x += s0x;
+  e3y += s0y;
+  v4d e1x = zero + s1x, e1y = zero + s1y, e4x = zero + s2x, e4y = zero + s2y;
+  sub_forces(x5, y5, x4, y4, x2, y2, fa[2], fb[2], fc[2], fd[2], j[2], mu, g, half_t, s0x, s0y, s1x, s1y, s2x,
+             s2y);
+  e5x += s0x;
+  e5y += s0y;
+  e4x += s1x;
+  e4y += s1y;
+  const v4d e2x = zero + s2x, e2y = zero + s2y;
+  sub_forces(x3, y3, x4, y4, x5, y5, fa[3], fb[3], fc[3], fd[3], j[3], mu, g, half_t, s0x, s0y, s1x, s1y, s2x,
+             s2y);
+  e3x += s0x;
+  e3y += s0y;
+  e4x += s1x;
+  e4y += s1y;
+  e5x += s2x;
+  e5y += s2y;
+  e[0] = e0x;
+  e[1] = e1x;
+  e[2] = e2x;
+  e[3] = e3x;
+  e[4] = e4x;
+  e[5] = e5x;
+  e[6] = e0y;
+  e[7] = e1y;
+  e[8] = e2y;
+  e[9] = e3y;
+  e[10] = e4y;
+  e[11] = e5y;
+}
+
+// Elastic batches, block by block into the force slots; in a block that the batch shares with
+// a neighbouring batch only the batch's own lanes are stored.
 template <StressLaw Law>
 void composite_batch_elastic(const CompositeSet& s, const ElementBatch& batch, const LawConstants& c,
                              double thickness, const NodeView& v) {
+  constexpr std::size_t w = CompositeSet::lanes;
   const double half_t = 0.5 * thickness;
   const double mu = c.mu, lambda = c.lambda;
   const double* x = v.x;
   const double* y = v.y;
-  const Index* n0 = s.n[0].data();
-  const Index* n1 = s.n[1].data();
-  const Index* n2 = s.n[2].data();
-  const Index* n3 = s.n[3].data();
-  const Index* n4 = s.n[4].data();
-  const Index* n5 = s.n[5].data();
-  const double *g0xx = s.gi[0].data(), *g0xy = s.gi[1].data(), *g0yx = s.gi[2].data(), *g0yy = s.gi[3].data();
-  const double *g1xx = s.gi[4].data(), *g1xy = s.gi[5].data(), *g1yx = s.gi[6].data(), *g1yy = s.gi[7].data();
-  const double *g2xx = s.gi[8].data(), *g2xy = s.gi[9].data(), *g2yx = s.gi[10].data(),
-               *g2yy = s.gi[11].data();
-  const double *g3xx = s.gi[12].data(), *g3xy = s.gi[13].data(), *g3yx = s.gi[14].data(),
-               *g3yy = s.gi[15].data();
-  const double *a0 = s.sub_area0[0].data(), *a1 = s.sub_area0[1].data(), *a2 = s.sub_area0[2].data(),
-               *a3 = s.sub_area0[3].data();
-  const double* area0 = s.area0.data();
-  const std::size_t n = s.size();
-  double* fx[6];
-  double* fy[6];
-  for (std::size_t k = 0; k < 6; ++k) {
-    fx[k] = s.force_x.data() + k * n;
-    fy[k] = s.force_y.data() + k * n;
-  }
-#pragma omp for simd schedule(simd : static) nowait
-  for (unsigned i = batch.begin; i < batch.end; ++i) {
-    const double x0 = x[n0[i]], x1 = x[n1[i]], x2 = x[n2[i]], x3 = x[n3[i]], x4 = x[n4[i]], x5 = x[n5[i]];
-    const double y0 = y[n0[i]], y1 = y[n1[i]], y2 = y[n2[i]], y3 = y[n3[i]], y4 = y[n4[i]], y5 = y[n5[i]];
-    // Sub-triangles (0, 3, 5), (3, 1, 4), (5, 4, 2), (3, 4, 5) (composite_sub_triangles).
-    double fa[4], fb[4], fc[4], fd[4], j[4];
-    sub_kinematics(x0, y0, x3, y3, x5, y5, g0xx[i], g0xy[i], g0yx[i], g0yy[i], fa[0], fb[0], fc[0], fd[0],
-                   j[0]);
-    sub_kinematics(x3, y3, x1, y1, x4, y4, g1xx[i], g1xy[i], g1yx[i], g1yy[i], fa[1], fb[1], fc[1], fd[1],
-                   j[1]);
-    sub_kinematics(x5, y5, x4, y4, x2, y2, g2xx[i], g2xy[i], g2yx[i], g2yy[i], fa[2], fb[2], fc[2], fd[2],
-                   j[2]);
-    sub_kinematics(x3, y3, x4, y4, x5, y5, g3xx[i], g3xy[i], g3yx[i], g3yy[i], fa[3], fb[3], fc[3], fd[3],
-                   j[3]);
-    double area = 0.0;
-    area += j[0] * a0[i];
-    area += j[1] * a1[i];
-    area += j[2] * a2[i];
-    area += j[3] * a3[i];
-    const double g = volumetric_stress<Law>(lambda, area / area0[i]);
-    double s0x, s0y, s1x, s1y, s2x, s2y;
-    // Per-node sums in sub-triangle order, each from 0 (as the element-by-element form).
-    sub_forces(x0, y0, x3, y3, x5, y5, fa[0], fb[0], fc[0], fd[0], j[0], mu, g, half_t, s0x, s0y, s1x, s1y,
-               s2x, s2y);
-    double e0x = 0.0 + s0x, e0y = 0.0 + s0y, e3x = 0.0 + s1x, e3y = 0.0 + s1y, e5x = 0.0 + s2x,
-           e5y = 0.0 + s2y;
-    sub_forces(x3, y3, x1, y1, x4, y4, fa[1], fb[1], fc[1], fd[1], j[1], mu, g, half_t, s0x, s0y, s1x, s1y,
-               s2x, s2y);
-    e3x += s0x;
-    e3y += s0y;
-    double e1x = 0.0 + s1x, e1y = 0.0 + s1y, e4x = 0.0 + s2x, e4y = 0.0 + s2y;
-    sub_forces(x5, y5, x4, y4, x2, y2, fa[2], fb[2], fc[2], fd[2], j[2], mu, g, half_t, s0x, s0y, s1x, s1y,
-               s2x, s2y);
-    e5x += s0x;
-    e5y += s0y;
-    e4x += s1x;
-    e4y += s1y;
-    const double e2x = 0.0 + s2x, e2y = 0.0 + s2y;
-    sub_forces(x3, y3, x4, y4, x5, y5, fa[3], fb[3], fc[3], fd[3], j[3], mu, g, half_t, s0x, s0y, s1x, s1y,
-               s2x, s2y);
-    e3x += s0x;
-    e3y += s0y;
-    e4x += s1x;
-    e4y += s1y;
-    e5x += s2x;
-    e5y += s2y;
-    fx[0][i] = e0x;
-    fx[1][i] = e1x;
-    fx[2][i] = e2x;
-    fx[3][i] = e3x;
-    fx[4][i] = e4x;
-    fx[5][i] = e5x;
-    fy[0][i] = e0y;
-    fy[1][i] = e1y;
-    fy[2][i] = e2y;
-    fy[3][i] = e3y;
-    fy[4][i] = e4y;
-    fy[5][i] = e5y;
+  const CompositeSet::Block* blocks = s.blocks.data();
+  double* fx = s.force_x.data();
+  double* fy = s.force_y.data();
+  const std::size_t begin = batch.begin, end = batch.end;
+  const std::size_t first = begin / w, last = (end + w - 1) / w;
+#pragma omp for schedule(static) nowait
+  for (std::size_t k = first; k < last; ++k) {
+    v4d e[12];
+    composite_block_elastic<Law>(blocks[k], x, y, mu, lambda, half_t, e);
+    double* ox = fx + k * 6 * w;
+    double* oy = fy + k * 6 * w;
+    if (k * w >= begin && (k + 1) * w <= end) {
+      for (std::size_t node = 0; node < 6; ++node) {
+        std::memcpy(ox + node * w, &e[node], sizeof(v4d));
+        std::memcpy(oy + node * w, &e[6 + node], sizeof(v4d));
+      }
+    } else {
+      for (std::size_t l = 0; l < w; ++l) {
+        if (k * w + l < begin || k * w + l >= end) continue;
+        for (std::size_t node = 0; node < 6; ++node) {
+          ox[node * w + l] = e[node][l];
+          oy[node * w + l] = e[6 + node][l];
+        }
+      }
+    }
   }
 }
 
@@ -329,8 +370,8 @@ double composite_strain_energy(const CompositeSet& s, std::span<const LawConstan
       SubKinematics k[4];
       double tr_dbar = 0.0;
       const double jbar = composite_kinematics(s, i, p, u, false, 0.0, k, tr_dbar);
-      double e = s.area0[i] * volumetric_energy(c.law, c.lambda, jbar);
-      for (int sub = 0; sub < 4; ++sub) e += s.sub_area0[sub][i] * shear_energy(c.mu, k[sub].f);
+      double e = s.area0(i) * volumetric_energy(c.law, c.lambda, jbar);
+      for (int sub = 0; sub < 4; ++sub) e += s.sub_area0(sub, i) * shear_energy(c.mu, k[sub].f);
       energy += thickness * e;
     }
   }

@@ -18,21 +18,39 @@
 namespace gouge {
 
 struct CompositeSet {
-  std::array<std::vector<Index>, 6> n;  // node k of each element (Tri6 order)
-  // Inverse reference edge matrix of sub-triangle s, row-major: gi[4*s + 0..3].
-  std::array<std::vector<double>, 16> gi;
-  std::array<std::vector<double>, 4> sub_area0;  // reference areas A_s
-  std::vector<double> area0;                     // A0 = sum A_s
-  std::vector<Index> element;                    // index into Mesh::tri6
+  // The reference data of `lanes` consecutive elements, lane by lane (element i in block
+  // i / lanes, lane i % lanes): the elastic kernel computes one block per SIMD vector and reads
+  // all of it through one pointer (with one array per quantity it kept 27 streams and ran out of
+  // registers for their addresses).
+  static constexpr std::size_t lanes = 4;
+  struct alignas(32) Block {
+    std::array<std::array<Index, lanes>, 6> n;           // node k of each element (Tri6 order)
+    std::array<std::array<double, lanes>, 16> gi;        // G0^-1 of sub-triangle s, row-major: gi[4 s + 0..3]
+    std::array<std::array<double, lanes>, 4> sub_area0;  // reference areas A_s
+    std::array<double, lanes> area0;                     // A0 = sum A_s
+  };
+  std::vector<Block> blocks;   // the last one padded with copies of the last element
+  std::size_t count = 0;       // elements
+  std::vector<Index> element;  // index into Mesh::tri6
   // Elements are in mesh order, grouped by law (one batch per law); their forces go to a buffer
-  // of 6 slots per element, which `gather` adds to the nodes in colour order (node_gather.hpp).
+  // of 6 slots per element (slot()), which `gather` adds to the nodes in colour order
+  // (node_gather.hpp).
   std::vector<ElementBatch> batches;
   NodeGather gather;
-  mutable std::vector<double> force_x, force_y;  // scratch: slot k of element i at k * size() + i
+  mutable std::vector<double> force_x, force_y;  // scratch, slot(k, i) for node k of element i
   // Element count from which add_composite_forces runs on several threads (a composite element
   // costs about four 3-node elements).
   unsigned parallel_threshold = default_parallel_threshold / 4;
-  std::size_t size() const { return area0.size(); }
+  std::size_t size() const { return count; }
+  static std::size_t slot(std::size_t k, std::size_t i) {
+    return (i / lanes) * (6 * lanes) + k * lanes + i % lanes;
+  }
+  Index node(std::size_t k, std::size_t i) const { return blocks[i / lanes].n[k][i % lanes]; }
+  double gi(std::size_t m, std::size_t i) const { return blocks[i / lanes].gi[m][i % lanes]; }
+  double sub_area0(std::size_t sub, std::size_t i) const {
+    return blocks[i / lanes].sub_area0[sub][i % lanes];
+  }
+  double area0(std::size_t i) const { return blocks[i / lanes].area0[i % lanes]; }
 };
 
 CompositeSet build_composite_set(const Mesh& mesh, std::span<const Index> body_law);

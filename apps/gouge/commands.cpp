@@ -319,7 +319,7 @@ int command_run(const RunOptions& o) {
       if (c->snapshot_every > 0 && state.step % c->snapshot_every == 0)
         snapshot(fmt::format("step {}", state.step));
       if (c->checkpoint_every > 0 && state.step % c->checkpoint_every == 0) checkpoint();
-      progress.update(state.step, state.time, ph);
+      progress.update(state.step, state.time, ph, [&] { return c->remaining_steps(state); });
       if (stop_requested) {
         checkpoint();
         progress.finish(state.step, state.time);

@@ -28,23 +28,27 @@ double Progress::elapsed_s() const {
   return std::chrono::duration<double>(Clock::now() - start_).count();
 }
 
-void Progress::update(std::uint64_t step, double time, const std::string& phase) {
+bool Progress::due(std::uint64_t step) {
   if (!started_) {
     started_ = true;
     first_step_ = last_step_ = step;
     start_ = last_ = Clock::now();
-    return;
+    return false;
   }
-  if ((step & 63) != 0) return;
+  if ((step & 63) != 0) return false;
+  const double since = std::chrono::duration<double>(Clock::now() - last_).count();
+  return since >= (tty_ ? 0.5 : log_interval_);
+}
+
+void Progress::report(std::uint64_t step, double time, const std::string& phase, std::uint64_t remaining) {
   const auto now = Clock::now();
   const double since = std::chrono::duration<double>(now - last_).count();
-  const double interval = tty_ ? 0.5 : log_interval_;
-  if (since < interval) return;
   const double inst = static_cast<double>(step - last_step_) / since;
   rate_ = rate_ > 0.0 ? 0.7 * rate_ + 0.3 * inst : inst;
   last_ = now;
   last_step_ = step;
-  const double eta = total_ > step ? static_cast<double>(total_ - step) / rate_ : 0.0;
+  total_ = step + remaining;
+  const double eta = static_cast<double>(remaining) / rate_;
   const double pct = total_ > 0 ? 100.0 * static_cast<double>(step) / static_cast<double>(total_) : 100.0;
   const std::string line = fmt::format("[{}] t = {:.6g} s  step {}/{} ({:.1f}%)  {:.3g} steps/s  ETA {}",
                                        phase, time, step, total_, pct, rate_, format_duration(eta));

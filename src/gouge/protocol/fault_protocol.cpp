@@ -183,6 +183,31 @@ std::uint64_t FaultProtocol::estimated_steps(double dt, double consolidation_dis
   return static_cast<std::uint64_t>(t / dt);
 }
 
+std::uint64_t FaultProtocol::remaining_steps(double time, double dt, double consolidation_distance) const {
+  const double elapsed = time - phase_start_;
+  const double consolidation = consolidation_distance / p_.consolidation_velocity;
+  const double relax = 0.5 * p_.relax_max_time;
+  double left = 0.0;
+  switch (phase_) {
+    case Phase::consolidate:
+      left = std::max(consolidation - elapsed, 0.0) + p_.load_ramp_time + relax + p_.shear_duration;
+      break;
+    case Phase::load:
+      left = std::max(p_.load_ramp_time - elapsed, 0.0) + relax + p_.shear_duration;
+      break;
+    case Phase::relax:
+      left = (elapsed < relax ? relax - elapsed : std::max(p_.relax_max_time - elapsed, 0.0)) +
+             p_.shear_duration;
+      break;
+    case Phase::shear:
+      left = std::max(p_.shear_duration - elapsed, 0.0);
+      break;
+    case Phase::done:
+      break;
+  }
+  return static_cast<std::uint64_t>(left / dt);
+}
+
 FaultProtocol::Snapshot FaultProtocol::snapshot() const {
   return {static_cast<int>(phase_),
           phase_start_,

@@ -62,8 +62,13 @@ class FaultProtocol {
   // Normal stress on the top bar (Pa) measured at the last check.
   double top_stress() const { return top_stress_; }
   double phase_start_time() const { return phase_start_; }
-  // Rough number of steps the whole protocol takes (for progress estimates).
+  // Rough number of steps the whole protocol takes (for progress estimates): the consolidation
+  // distance at the consolidation velocity, the load ramp, half the relaxation limit, the shear.
   std::uint64_t estimated_steps(double dt, double consolidation_distance) const;
+  // Rough number of steps left at `time` (s): what the current phase has left of its share in
+  // estimated_steps (a phase that ends on a condition and has run past its share: nothing, or for
+  // the relaxation what is left of relax_max_time) and the shares of the phases after it.
+  std::uint64_t remaining_steps(double time, double dt, double consolidation_distance) const;
 
   // What each phase ended with (for the run's closing checks).
   struct Record {

@@ -58,6 +58,10 @@ class Case {
   // True when the run is complete. Default: after total_steps steps (total_steps is then also the
   // progress estimate).
   virtual bool finished(const State& state) const { return state.step >= total_steps; }
+  // Estimated steps left (progress line); default: up to total_steps.
+  virtual std::uint64_t remaining_steps(const State& state) const {
+    return total_steps > state.step ? total_steps - state.step : 0;
+  }
   // Scalars stored as attributes of every file the run writes (e.g. normal_load).
   virtual std::vector<std::pair<std::string, double>> file_attributes() const { return {}; }
   // Names of the phases; the phase dataset stores the index of phase(state) in this list.

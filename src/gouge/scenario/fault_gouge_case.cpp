@@ -44,8 +44,8 @@ class FaultGougeCase final : public Case {
     checkpoint_every = p.checkpoint_every;
     protocol_ = std::make_unique<FaultProtocol>(p.protocol, p.geometry.plate_width, p.geometry.thickness);
     // Closing distance for the estimate: the initial clearance plus about 20% of the gouge thickness.
-    total_steps =
-        protocol_->estimated_steps(dt, 2.0 * p.geometry.clearance + 0.2 * p.geometry.rows * p.geometry.grid);
+    closing_ = 2.0 * p.geometry.clearance + 0.2 * p.geometry.rows * p.geometry.grid;
+    total_steps = protocol_->estimated_steps(dt, closing_);
   }
 
   std::string name() const override { return p_.preset; }
@@ -105,6 +105,9 @@ class FaultGougeCase final : public Case {
 
   void before_step(Stepper& stepper, const State& state) override { protocol_->before_step(stepper, state); }
   bool finished(const State& /*state*/) const override { return protocol_->finished(); }
+  std::uint64_t remaining_steps(const State& state) const override {
+    return protocol_->remaining_steps(state.time, dt, closing_);
+  }
   std::string phase(const State& /*state*/) const override { return phase_name(protocol_->phase()); }
   std::vector<std::string> phase_names() const override {
     return {"consolidate", "load", "relax", "shear", "done"};
@@ -263,6 +266,7 @@ class FaultGougeCase final : public Case {
   FaultGougeModel meta_;
   std::unique_ptr<ContactModel> contact_;
   std::unique_ptr<FaultProtocol> protocol_;
+  double closing_ = 0.0;  // m, closing distance assumed by the progress estimate
   StableStep stable_;
   const State* state_ = nullptr;  // the run's state (set by start), for the contact restart data
 };

@@ -27,7 +27,7 @@ inline std::int32_t cell_of(double v, double origin, double cell) {
 
 // Concatenates the per-thread buffers in thread order (the order of a serial loop under
 // schedule(static)).
-void gather(std::vector<std::vector<CandidatePair>>& parts, std::vector<CandidatePair>& out) {
+void gather(std::vector<PerThread<CandidatePair>>& parts, std::vector<CandidatePair>& out) {
   for (auto& p : parts) {
     out.insert(out.end(), p.begin(), p.end());
     p.clear();

@@ -23,6 +23,7 @@
 #include <vector>
 
 #include "gouge/contact/contact_triangles.hpp"
+#include "gouge/core/per_thread.hpp"
 
 namespace gouge {
 
@@ -80,7 +81,7 @@ class BroadPhase {
 
   BoundingCircles circles_;
   std::vector<Level> levels_;
-  std::vector<std::vector<CandidatePair>> thread_pairs_;
+  std::vector<PerThread<CandidatePair>> thread_pairs_;  // per thread (core/per_thread.hpp)
 };
 
 // Reference search for tests: every pair tested against every other, O(N^2). Sorted.

@@ -51,6 +51,7 @@
 #include "gouge/contact/contact_params.hpp"
 #include "gouge/contact/contact_triangles.hpp"
 #include "gouge/core/blob.hpp"
+#include "gouge/core/per_thread.hpp"
 #include "gouge/solver/force_contributor.hpp"
 
 namespace gouge {
@@ -203,10 +204,10 @@ class ContactModel final : public ForceContributor {
   // of the model. Each thread writes its own list (history_new_), joined in thread order, i.e.
   // target order, at the end of the evaluation.
   std::vector<History> history_;
-  std::vector<std::vector<History>> history_new_;   // per thread
-  std::size_t point_count_ = 0;                     // target points of the model
-  std::vector<std::vector<ContactPoint>> records_;  // per thread, in target order
-  std::vector<std::vector<double>> work_;           // per record: a half of its frictional work (J)
+  std::vector<PerThread<History>> history_new_;   // per thread
+  std::size_t point_count_ = 0;                   // target points of the model
+  std::vector<PerThread<ContactPoint>> records_;  // per thread, in target order
+  std::vector<PerThread<double>> work_;           // per record: a half of its frictional work (J)
   double potential_ = 0.0, dissipated_ = 0.0;
   std::uint64_t evaluations_ = 0, rebuilds_ = 0, history_overflows_ = 0;
   bool built_ = false;

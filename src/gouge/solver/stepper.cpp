@@ -94,8 +94,12 @@ Stepper::Stepper(const Model& model, State& state, double dt) : model_(model), s
       special[model.mesh.boundary_edges[e].b] = 1;
     }
   }
+  free_mass_ = model.mass;
   for (Index i = 0; i < n; ++i) {
-    if (special[i]) special_nodes_.push_back(i);
+    if (special[i]) {
+      special_nodes_.push_back(i);
+      free_mass_[i] = 0.0;
+    }
   }
 }
 
@@ -344,14 +348,15 @@ void Stepper::step(bool sample) {
     return ex * bx + ey * by;
   };
   double ext_power = 0.0, reaction_power = 0.0, damping_power = 0.0, kinetic = 0.0;
-  // Without damping, gravity or sampling, only the constrained and loaded nodes add to the power
-  // sums. Those nodes are done first, with the arithmetic of the full loop below in its ascending
-  // node order (the same sums on one thread), their new velocities and positions kept aside; then
-  // every node takes the free update in a SIMD loop that reads only f, 1/m, v and x (no loads,
-  // masses or prescribed values, no reductions or branches); then the kept values are put back.
-  // Positions and velocities are bitwise those of the full loop; on several threads the power sums
-  // differ from it by rounding.
-  if (alpha == 0.0 && gx == 0.0 && gy == 0.0 && !sample) {
+  // Without gravity or sampling, only the constrained and loaded nodes add to the external and
+  // reaction power sums (and no kinetic energy is needed). Those nodes are done first, with the
+  // arithmetic of the full loop below in its ascending node order (the same sums on one thread),
+  // their new velocities and positions kept aside; then every node takes the free update in a SIMD
+  // loop that reads only f, 1/m, v and x (no loads or prescribed values, no branches), and with
+  // damping also the mass with the special nodes' set to 0, for the damping power; then the kept
+  // values are put back. Positions and velocities are bitwise those of the full loop; the damping
+  // power is summed in another order (rounding), as are the power sums on several threads.
+  if (gx == 0.0 && gy == 0.0 && !sample) {
     const std::size_t ns = special_nodes_.size();
     special_values_.resize(4 * ns);
     double* kept = special_values_.data();
@@ -359,20 +364,39 @@ void Stepper::step(bool sample) {
       const Index i = special_nodes_[k];
       double vxn, vyn, bx, by;
       ext_power += full_update(i, reaction_power, vxn, vyn, bx, by);
+      if (alpha != 0.0) damping_power += alpha * mass[i] * (bx * bx + by * by);
       kept[4 * k] = vxn;
       kept[4 * k + 1] = vyn;
       kept[4 * k + 2] = x[i] + dt * vxn;
       kept[4 * k + 3] = y[i] + dt * vyn;
     }
+    if (alpha == 0.0) {
 #pragma omp parallel for simd schedule(simd : static) if (n >= parallel_nodes)
-    for (Index i = 0; i < n; ++i) {
-      // The free update of the full loop with zero gravity and no load: f + (m * 0 + 0) = f.
-      const double vxn = (c1 * vx[i] + dt * fx[i] * inv[i]) * c2;
-      const double vyn = (c1 * vy[i] + dt * fy[i] * inv[i]) * c2;
-      vx[i] = vxn;
-      vy[i] = vyn;
-      x[i] += dt * vxn;
-      y[i] += dt * vyn;
+      for (Index i = 0; i < n; ++i) {
+        // The free update of the full loop with zero gravity and no load: f + (m * 0 + 0) = f.
+        const double vxn = (c1 * vx[i] + dt * fx[i] * inv[i]) * c2;
+        const double vyn = (c1 * vy[i] + dt * fy[i] * inv[i]) * c2;
+        vx[i] = vxn;
+        vy[i] = vyn;
+        x[i] += dt * vxn;
+        y[i] += dt * vyn;
+      }
+    } else {
+      const double* free_mass = free_mass_.data();
+      double damping_free = 0.0;
+#pragma omp parallel for simd schedule(simd : static) reduction(+ : damping_free) if (n >= parallel_nodes)
+      for (Index i = 0; i < n; ++i) {
+        const double vxo = vx[i], vyo = vy[i];
+        const double vxn = (c1 * vxo + dt * fx[i] * inv[i]) * c2;
+        const double vyn = (c1 * vyo + dt * fy[i] * inv[i]) * c2;
+        const double bx = 0.5 * (vxo + vxn), by = 0.5 * (vyo + vyn);
+        damping_free += alpha * free_mass[i] * (bx * bx + by * by);
+        vx[i] = vxn;
+        vy[i] = vyn;
+        x[i] += dt * vxn;
+        y[i] += dt * vyn;
+      }
+      damping_power += damping_free;
     }
     for (std::size_t k = 0; k < ns; ++k) {
       const Index i = special_nodes_[k];

@@ -126,6 +126,7 @@ class Stepper {
   std::vector<std::uint8_t> fixed_;      // bit 0: x prescribed, bit 1: y prescribed
   std::vector<Index> special_nodes_;     // ascending: constrained or loaded (fast integration path)
   std::vector<double> special_values_;   // their v^{n+1/2} and x^{n+1} in the fast path
+  std::vector<double> free_mass_;        // nodal mass, 0 at the special nodes (damped fast path)
   std::vector<double> vx_set_, vy_set_;  // prescribed values
   std::vector<double> rx_, ry_;          // reactions of the last step at constrained nodes
   std::vector<double> vx_old_, vy_old_;  // v^{n-1/2} on sample steps (kinetic energy by body kind)

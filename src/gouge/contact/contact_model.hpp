@@ -31,8 +31,8 @@
 // whose vertex touches the surface there) and the history already has a boundary edge, that
 // boundary edge stays the reference of the friction (its tangent and length l_c), so that passing
 // a surface node does not turn the slip through 90 degrees and lose it; the normal force still
-// uses e*. Storage: a fixed number of slots per target point in flat
-// arrays (double-buffered), no node-based containers.
+// uses e*. Storage: one compact list of (point, body, edge, slip) in target order, at most
+// history_slots per point; no node-based containers.
 //
 // Energies: potential_energy() = sum over active points of (1/2) k_p h^2 (PHYSICS.md 7.5);
 // dissipated_last_step() = the work done against the tangential forces, sum of f_T v_r dt, with

@@ -17,9 +17,6 @@ class Progress {
   void update(std::uint64_t step, double time, const std::string& phase, Remaining remaining) {
     if (due(step)) report(step, time, phase, remaining());
   }
-  void update(std::uint64_t step, double time, const std::string& phase) {
-    if (due(step)) report(step, time, phase, total_ > step ? total_ - step : 0);
-  }
   // Ends the terminal line and logs the totals.
   void finish(std::uint64_t step, double time);
   double elapsed_s() const;

@@ -38,7 +38,6 @@ ContactModel::ContactModel(const Mesh& mesh, double thickness, const ContactPara
   for (std::size_t b = 0; b < mesh.bodies.size(); ++b)
     body_kind_[b] = static_cast<std::uint8_t>(mesh.bodies[b].kind);
   point_count_ = static_cast<std::size_t>(ct_.boundary_edge_count()) * params_.points_per_edge;
-  frames_.resize(ct_.size());
   contact_slot_.assign(mesh.node_count(), 0);
   for (Index k = 0; k < ct_.contact_nodes.size(); ++k) contact_slot_[ct_.contact_nodes[k]] = k;
   for (int k = 0; k < params_.points_per_edge; ++k)
@@ -135,8 +134,8 @@ void ContactModel::build_adjacency() {
   std::vector<Index> fill(adjacency_begin_.begin(), adjacency_begin_.end() - 1);
   for (std::size_t k = 0; k < m; ++k) {
     const CandidatePair& p = pairs_[k];
-    if (roles_[k] & 1) adjacency_[fill[p.first]++] = {p.second, ct_.body[p.second]};
-    if (roles_[k] & 2) adjacency_[fill[p.second]++] = {p.first, ct_.body[p.first]};
+    if (roles_[k] & 1) adjacency_[fill[p.first]++] = {p.second, ct_.body[p.second], 0};
+    if (roles_[k] & 2) adjacency_[fill[p.second]++] = {p.first, ct_.body[p.first], 0};
   }
 #pragma omp parallel for schedule(dynamic, 256) if (n > parallel_threshold)
   for (Index i = 0; i < n; ++i) {
@@ -145,12 +144,35 @@ void ContactModel::build_adjacency() {
                 return u.body != v.body ? u.body < v.body : u.triangle < v.triangle;
               });
   }
-  // The triangles whose frames the narrow phase reads.
-  std::vector<std::uint8_t> used(n, 0);
-  for (const Candidate& c : adjacency_) used[c.triangle] = 1;
-  contactors_.clear();
-  for (Index i = 0; i < n; ++i) {
-    if (used[i]) contactors_.push_back(i);
+  parts_ = 0;  // the parts and their frame slots follow the new candidates (prepare_parts)
+}
+
+void ContactModel::prepare_parts(int parts) {
+  const Index n = ct_.size();
+  parts_ = parts;
+  part_begin_.resize(static_cast<std::size_t>(parts) + 1);
+  for (int k = 0; k <= parts; ++k) part_begin_[static_cast<std::size_t>(k)] = candidate_split(k, parts);
+  part_contactors_.resize(static_cast<std::size_t>(parts));
+  part_frames_.resize(static_cast<std::size_t>(parts));
+  // Each part's distinct contactors, in the order its candidates first name them (the order its
+  // narrow phase reads them), and each candidate's slot in that list.
+  std::vector<Index> slot_of(n, 0);
+  std::vector<int> seen_in(n, -1);
+  for (int k = 0; k < parts; ++k) {
+    std::vector<Index>& list = part_contactors_[static_cast<std::size_t>(k)];
+    list.clear();
+    const Index h0 = adjacency_begin_[part_begin_[static_cast<std::size_t>(k)]];
+    const Index h1 = adjacency_begin_[part_begin_[static_cast<std::size_t>(k) + 1]];
+    for (Index h = h0; h < h1; ++h) {
+      const Index c = adjacency_[h].triangle;
+      if (seen_in[c] != k) {
+        seen_in[c] = k;
+        slot_of[c] = static_cast<Index>(list.size());
+        list.push_back(c);
+      }
+      adjacency_[h].slot = slot_of[c];
+    }
+    part_frames_[static_cast<std::size_t>(k)].resize(list.size());
   }
 }
 
@@ -164,19 +186,10 @@ void ContactModel::evaluate(const NodeView& view, double dt) {
   if (needs_rebuild(x, y)) rebuild(x, y);
   ++evaluations_;
 
-  // Frames of this configuration, for the triangles that are contactors of a candidate.
+  // The targets in contiguous parts, one per thread (prepare_parts).
   const Index n = ct_.size();
-  const Index nc = static_cast<Index>(contactors_.size());
-#pragma omp parallel for schedule(static) if (nc > parallel_threshold)
-  for (Index k = 0; k < nc; ++k) {
-    const Index i = contactors_[k];
-    const Tri3& t = ct_.nodes[i];
-    const double x0 = x[t[0]], y0 = y[t[0]];
-    const double g11 = x[t[1]] - x0, g12 = x[t[2]] - x0;
-    const double g21 = y[t[1]] - y0, g22 = y[t[2]] - y0;
-    const double inv = 1.0 / (g11 * g22 - g12 * g21);
-    frames_[i] = {x0, y0, g22 * inv, -g12 * inv, -g21 * inv, g11 * inv, t};
-  }
+  const int parts = n > parallel_threshold / 4 ? omp_get_max_threads() : 1;
+  if (parts != parts_) prepare_parts(parts);
 
   // Frictional work, by the trapezoidal rule of the Stepper's ledger: step m's tangential forces do
   // work f^m . (v^{m-1/2} + v^{m+1/2}) dt / 2. The half with v^{m+1/2} is only known now (these
@@ -185,44 +198,56 @@ void ContactModel::evaluate(const NodeView& view, double dt) {
   if (restored_) {
     dissipated = restored_pending_;
     restored_ = false;
-  } else {
-    // Each record's half computed in parallel (random reads of the velocities), summed in order.
-    const std::size_t nb = records_.size();
-    std::size_t total = 0;
-    for (const auto& buffer : records_) total += buffer.size();
-    work_.resize(nb);
-#pragma omp parallel for schedule(static, 1) if (total > parallel_threshold)
-    for (std::size_t b = 0; b < nb; ++b) {
-      work_[b].resize(records_[b].size());
-      for (std::size_t i = 0; i < records_[b].size(); ++i)
-        work_[b][i] = tangential_dissipation(records_[b][i], view, dt);
+    for (auto& r : records_) r.clear();
+  } else if (records_.size() != static_cast<std::size_t>(parts)) {
+    // The last evaluation had another number of parts (or none): its records' halves here, in order.
+    for (const auto& buffer : records_) {
+      for (const ContactPoint& p : buffer) dissipated += tangential_dissipation(p, view, dt);
     }
-    for (std::size_t b = 0; b < nb; ++b) {
-      for (std::size_t i = 0; i < records_[b].size(); ++i) dissipated += work_[b][i];
-    }
+    for (auto& r : records_) r.clear();
   }
+  // Otherwise each part computes the late halves of its own last records (random reads of the
+  // velocities) before it overwrites them; they are summed in order below.
   last_dt_ = dt;
 
-  // Targets in parallel, each thread a contiguous range of them, into its own buffer; the ranges
-  // hold equal numbers of candidates (the narrow phase's work), not of targets, whose candidates
-  // are spread unevenly (grains first, then plates, foams, bars). Contiguous ranges in thread order
-  // keep the buffers, and so the scatter below, in target order for any thread count.
-  const int threads = omp_get_max_threads();
-  records_.resize(static_cast<std::size_t>(threads));
-  history_new_.resize(static_cast<std::size_t>(threads));
-  work_.resize(static_cast<std::size_t>(threads));
-  for (auto& r : records_) r.clear();
-  for (auto& h : history_new_) h.clear();
-  for (auto& w : work_) w.clear();
+  // Targets in parallel, each part (a thread) a contiguous range of them, into its own buffers; the
+  // ranges hold equal numbers of candidates (the narrow phase's work), not of targets, whose
+  // candidates are spread unevenly (grains first, then plates, foams, bars). Contiguous ranges in
+  // part order keep the buffers, and so the scatter below, in target order for any thread count.
+  // Each part first books the late halves of its last records' work, then computes the frames of
+  // its contactors, then runs its narrow phase.
+  const std::size_t np = static_cast<std::size_t>(parts);
+  records_.resize(np);
+  history_new_.resize(np);
+  work_.resize(np);
+  late_work_.resize(np);
   std::uint64_t overflows = 0;
   const Index ppe = static_cast<Index>(params_.points_per_edge);
-#pragma omp parallel reduction(+ : overflows) if (n > parallel_threshold / 4)
-  {
-    const int team = omp_get_num_threads(), me = omp_get_thread_num();
-    std::vector<ContactPoint>& out = records_[static_cast<std::size_t>(me)];
-    std::vector<History>& history_out = history_new_[static_cast<std::size_t>(me)];
-    std::vector<double>& work = work_[static_cast<std::size_t>(me)];
-    const Index first = candidate_split(me, team), last = candidate_split(me + 1, team);
+#pragma omp parallel reduction(+ : overflows) if (parts > 1)
+  for (int part = omp_get_thread_num(); part < parts; part += omp_get_num_threads()) {
+    const std::size_t k = static_cast<std::size_t>(part);
+    std::vector<ContactPoint>& out = records_[k];
+    std::vector<History>& history_out = history_new_[k];
+    std::vector<double>& work = work_[k];
+    std::vector<double>& late = late_work_[k];
+    late.clear();
+    for (const ContactPoint& p : out) late.push_back(tangential_dissipation(p, view, dt));
+    out.clear();
+    history_out.clear();
+    work.clear();
+    // Frames of this configuration for this part's contactors.
+    const std::vector<Index>& contactors = part_contactors_[k];
+    Frame* frames = part_frames_[k].data();
+    for (std::size_t q = 0; q < contactors.size(); ++q) {
+      const Index i = contactors[q];
+      const Tri3& t = ct_.nodes[i];
+      const double x0 = x[t[0]], y0 = y[t[0]];
+      const double g11 = x[t[1]] - x0, g12 = x[t[2]] - x0;
+      const double g21 = y[t[1]] - y0, g22 = y[t[2]] - y0;
+      const double inv = 1.0 / (g11 * g22 - g12 * g21);
+      frames[q] = {x0, y0, g22 * inv, -g12 * inv, -g21 * inv, g11 * inv, t, i};
+    }
+    const Index first = part_begin_[k], last = part_begin_[k + 1];
     // The last evaluation's entries of this range start at its first target's first point.
     const Index first_point = ct_.edge_begin[first] * ppe;
     const History* old_end = history_.data() + history_.size();
@@ -237,15 +262,18 @@ void ContactModel::evaluate(const NodeView& view, double dt) {
     for (Index t = first; t < last; ++t) {
       const Index goal = std::min(adjacency_begin_[t + 1] + prefetch_ahead, candidates_end);
       for (; prefetched < goal; ++prefetched) {
-        __builtin_prefetch(&frames_[adjacency_[prefetched].triangle]);
+        __builtin_prefetch(&frames[adjacency_[prefetched].slot]);
       }
       if (adjacency_begin_[t] != adjacency_begin_[t + 1])
-        evaluate_target(t, view, dt, old, old_end, out, history_out, overflows);
+        evaluate_target(t, frames, view, dt, old, old_end, out, history_out, overflows);
     }
     // The early half of each new record's frictional work (velocities of this call).
     for (const ContactPoint& p : out) work.push_back(tangential_dissipation(p, view, dt));
   }
   history_overflows_ += overflows;
+  for (const auto& late : late_work_) {
+    for (double w : late) dissipated += w;
+  }
   history_.clear();
   for (const auto& h : history_new_) history_.insert(history_.end(), h.begin(), h.end());
 
@@ -296,8 +324,8 @@ double ContactModel::tangential_dissipation(const ContactPoint& p, const NodeVie
   return -0.5 * dt * dot(ft, vt - vc);
 }
 
-Index ContactModel::deepest_containing(const double* px, const double* py, int npoints, Index begin,
-                                       Index end, double* best, Index* best_c, bool& any) const {
+Index ContactModel::deepest_containing(const Frame* frames, const double* px, const double* py, int npoints,
+                                       Index begin, Index end, double* best, Index* best_c, bool& any) const {
   double b[max_points_per_triangle];
   Index bc[max_points_per_triangle];
   for (int p = 0; p < npoints; ++p) {
@@ -307,8 +335,8 @@ Index ContactModel::deepest_containing(const double* px, const double* py, int n
   const Index body = adjacency_[begin].body;
   Index h = begin;
   for (; h < end && adjacency_[h].body == body; ++h) {
-    const Index c = adjacency_[h].triangle;
-    const Frame f = frames_[c];
+    const Index c = adjacency_[h].slot;
+    const Frame f = frames[c];
     for (int p = 0; p < npoints; ++p) {
       const double dx = px[p] - f.x0, dy = py[p] - f.y0;
       const double l1 = f.a * dx + f.b * dy;
@@ -329,8 +357,8 @@ Index ContactModel::deepest_containing(const double* px, const double* py, int n
   return h;
 }
 
-Index ContactModel::deepest_containing3(const double* px, const double* py, Index begin, Index end,
-                                        double* best, Index* best_c, bool& any) const {
+Index ContactModel::deepest_containing3(const Frame* frames, const double* px, const double* py, Index begin,
+                                        Index end, double* best, Index* best_c, bool& any) const {
   // The three points in the lanes of one 4-wide vector (GCC/Clang vector extension; AVX2 with
   // -march=x86-64-v3); lane 3 repeats point 0 and is ignored.
   using v4d = double __attribute__((vector_size(32)));
@@ -341,8 +369,8 @@ Index ContactModel::deepest_containing3(const double* px, const double* py, Inde
   const Index body = adjacency_[begin].body;
   Index h = begin;
   for (; h < end && adjacency_[h].body == body; ++h) {
-    const Index c = adjacency_[h].triangle;
-    const Frame f = frames_[c];
+    const Index c = adjacency_[h].slot;
+    const Frame f = frames[c];
     const v4d dx = lx - f.x0, dy = ly - f.y0;
     const v4d l1 = f.a * dx + f.b * dy;
     const v4d l2 = f.c * dx + f.d * dy;
@@ -363,9 +391,10 @@ Index ContactModel::deepest_containing3(const double* px, const double* py, Inde
   return h;
 }
 
-void ContactModel::evaluate_target(Index t, const NodeView& view, double dt, const History*& old,
-                                   const History* old_end, std::vector<ContactPoint>& out,
-                                   std::vector<History>& history_out, std::uint64_t& overflows) {
+void ContactModel::evaluate_target(Index t, const Frame* frames, const NodeView& view, double dt,
+                                   const History*& old, const History* old_end,
+                                   std::vector<ContactPoint>& out, std::vector<History>& history_out,
+                                   std::uint64_t& overflows) {
   const double* x = view.x;
   const double* y = view.y;
   const double* vx = view.vx;
@@ -417,16 +446,16 @@ void ContactModel::evaluate_target(Index t, const NodeView& view, double dt, con
     const Index body = adjacency_[g].body;
     bool any = false;
     // The common case (one boundary edge with 3 points), vectorised.
-    const Index h = npoints == 3 ? deepest_containing3(px, py, g, adj_end, best, best_c, any)
-                                 : deepest_containing(px, py, npoints, g, adj_end, best, best_c, any);
+    const Index h = npoints == 3 ? deepest_containing3(frames, px, py, g, adj_end, best, best_c, any)
+                                 : deepest_containing(frames, px, py, npoints, g, adj_end, best, best_c, any);
     g = h;
     if (!any) continue;
 
     const double mu = params_.friction_between(target_kind, static_cast<BodyKind>(body_kind_[body]));
     for (int p = 0; p < npoints; ++p) {
       if (!(best[p] > 0.0)) continue;
-      const Index c = best_c[p];
-      const Frame& f = frames_[c];
+      const Frame& f = frames[best_c[p]];
+      const Index c = f.triangle;
       const Tri3& cn = f.nodes;
       const double dx = px[p] - f.x0, dy = py[p] - f.y0;
       const double l1 = f.a * dx + f.b * dy;

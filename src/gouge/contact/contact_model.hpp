@@ -146,15 +146,18 @@ class ContactModel final : public ForceContributor {
   static constexpr int history_slots = 4;  // contactor bodies remembered per target point
 
  private:
-  // Contactor geometry of one step: vertex 0 and G^-1, G = [x1 - x0 | x2 - x0], and the
-  // triangle's nodes: one cache line, the narrow phase's only random read per candidate.
+  // Contactor geometry of one step: vertex 0 and G^-1, G = [x1 - x0 | x2 - x0], the triangle's
+  // nodes and its index: one cache line, the narrow phase's only random read per candidate.
   struct alignas(64) Frame {
     double x0, y0, a, b, c, d;
     Tri3 nodes;
+    Index triangle;
   };
+  // slot: the contactor's frame in the list of the part that holds this candidate's target.
   struct Candidate {
     Index triangle;
     Index body;
+    Index slot;
   };
   struct History {
     Index point = 0;  // target point: points_per_edge * (boundary edge) + k
@@ -176,9 +179,9 @@ class ContactModel final : public ForceContributor {
   void rebuild(const double* x, const double* y);
   bool needs_rebuild(const double* x, const double* y) const;
   // old: the thread's position in history_ (advanced past this target's entries); old_end: its end.
-  void evaluate_target(Index t, const NodeView& view, double dt, const History*& old, const History* old_end,
-                       std::vector<ContactPoint>& out, std::vector<History>& history_out,
-                       std::uint64_t& overflows);
+  void evaluate_target(Index t, const Frame* frames, const NodeView& view, double dt, const History*& old,
+                       const History* old_end, std::vector<ContactPoint>& out,
+                       std::vector<History>& history_out, std::uint64_t& overflows);
 
   double thickness_;
   ContactParams params_;
@@ -194,9 +197,19 @@ class ContactModel final : public ForceContributor {
   Index candidate_split(int k, int parts) const;
   std::vector<Candidate> adjacency_;
   std::vector<double> x_build_, y_build_;  // contact-node positions at the last build
-  std::vector<Frame> frames_;              // valid for the triangles in contactors_
-  std::vector<Index> contactors_;          // contact triangles that are a contactor of some candidate
-  std::vector<std::uint8_t> body_kind_;    // per body
+  // The targets in `parts_` contiguous ranges (part k: targets [part_begin_[k], part_begin_[k+1]),
+  // equal numbers of candidates), one thread each, in thread order. Each part computes the frames
+  // of its own contactors (part_contactors_[k], frames in part_frames_[k]) before its narrow
+  // phase, so that a thread reads frames it wrote itself: with one shared array computed by a
+  // parallel loop, the second thread's targets (the plates') read lines the first thread's core
+  // held, which made its narrow phase twice as slow. Set up by prepare_parts() after a build or
+  // when the thread count changes.
+  int parts_ = 0;
+  std::vector<Index> part_begin_;
+  std::vector<PerThread<Index>> part_contactors_;
+  std::vector<PerThread<Frame>> part_frames_;
+  void prepare_parts(int parts);
+  std::vector<std::uint8_t> body_kind_;  // per body
   // Friction history of the last evaluation: one entry per (target point, contactor body) in
   // contact, in target order (the entries of one target together, as written: contactor body by
   // body, point by point), at most history_slots per point. Compact, so that the narrow phase
@@ -207,7 +220,8 @@ class ContactModel final : public ForceContributor {
   std::vector<PerThread<History>> history_new_;   // per thread
   std::size_t point_count_ = 0;                   // target points of the model
   std::vector<PerThread<ContactPoint>> records_;  // per thread, in target order
-  std::vector<PerThread<double>> work_;           // per record: a half of its frictional work (J)
+  std::vector<PerThread<double>> work_;           // per record: the early half of its frictional work (J)
+  std::vector<PerThread<double>> late_work_;      // per record of the last evaluation: the late half (J)
   double potential_ = 0.0, dissipated_ = 0.0;
   std::uint64_t evaluations_ = 0, rebuilds_ = 0, history_overflows_ = 0;
   bool built_ = false;
@@ -220,10 +234,11 @@ class ContactModel final : public ForceContributor {
   // none); `any` is set if a point is inside. Returns the end of that body's candidates (at most
   // end). deepest_containing3: the same
   // for the common case of 3 points, vectorised.
-  Index deepest_containing(const double* px, const double* py, int npoints, Index begin, Index end,
-                           double* best, Index* best_c, bool& any) const;
-  Index deepest_containing3(const double* px, const double* py, Index begin, Index end, double* best,
-                            Index* best_c, bool& any) const;
+  // best_c: the slot of the contactor's frame in `frames` (the part's list).
+  Index deepest_containing(const Frame* frames, const double* px, const double* py, int npoints, Index begin,
+                           Index end, double* best, Index* best_c, bool& any) const;
+  Index deepest_containing3(const Frame* frames, const double* px, const double* py, Index begin, Index end,
+                            double* best, Index* best_c, bool& any) const;
   bool role_possible(Index target, Index contactor) const;
 };
 

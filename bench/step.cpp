@@ -144,8 +144,9 @@ struct Result {
   std::uint64_t steps = 0;
   StepTimings timings;
   std::uint64_t rebuilds = 0;
-  double rebuild_ms = 0.0;    // one rebuild of the candidate pairs
-  double recording_ms = 0.0;  // per step, amortised
+  std::uint64_t skin_checks = 0;  // evaluations whose skin check read the contact nodes
+  double rebuild_ms = 0.0;        // one rebuild of the candidate pairs
+  double recording_ms = 0.0;      // per step, amortised
   double elements = 0.0, points = 0.0, pairs = 0.0, candidates = 0.0;
 };
 std::vector<Result> results;
@@ -216,6 +217,7 @@ void bm_step(benchmark::State& bs, Prepared* p, int threads, std::uint64_t steps
   s.reset_timings();
   s.set_timing(true);
   const std::uint64_t rebuilds0 = p->contact->rebuilds();
+  const std::uint64_t checks0 = p->contact->skin_checks();
   std::uint64_t done = 0;
   double elapsed = 0.0;
   for (auto _ : bs) {
@@ -237,6 +239,7 @@ void bm_step(benchmark::State& bs, Prepared* p, int threads, std::uint64_t steps
   r.ms_per_step = 1e3 * elapsed / static_cast<double>(done);
   r.timings = s.timings();
   r.rebuilds = p->contact->rebuilds() - rebuilds0;
+  r.skin_checks = p->contact->skin_checks() - checks0;
   r.rebuild_ms = rebuild_ms(*p);
   r.recording_ms = recording_ms(*p);
   r.elements = static_cast<double>(p->elements());
@@ -279,7 +282,7 @@ void print_tables() {
                 base > 0.0 ? base / r.ms_per_step : 0.0);
   }
   std::printf("\nphase breakdown, ms per step (share of the step)\n%-6s %3s", "preset", "thr");
-  const char* extra[] = {"rebuild(1x)", "rebuilds/1k", "recording"};
+  const char* extra[] = {"rebuild(1x)", "rebuilds/1k", "checks/1k", "recording"};
   for (int k = 0; k < StepTimings::count; ++k) std::printf(" %19s", StepTimings::name(k));
   for (const char* e : extra) std::printf(" %12s", e);
   std::printf("\n");
@@ -291,12 +294,14 @@ void print_tables() {
       const double ms = 1e3 * r.timings.seconds[static_cast<std::size_t>(k)] / steps;
       std::printf(" %10.4f (%5.1f%%)", ms, 100.0 * r.timings.seconds[static_cast<std::size_t>(k)] / total);
     }
-    std::printf(" %12.3f %12.2f %12.5f\n", r.rebuild_ms, 1e3 * static_cast<double>(r.rebuilds) / steps,
-                r.recording_ms);
+    std::printf(" %12.3f %12.2f %12.1f %12.5f\n", r.rebuild_ms, 1e3 * static_cast<double>(r.rebuilds) / steps,
+                1e3 * static_cast<double>(r.skin_checks) / steps, r.recording_ms);
   }
   std::printf(
       "\ncontact = skin check + narrow phase + scatter + the rebuilds that happened (rebuilds/1k per 1,000 "
-      "steps at rebuild(1x) ms each); recording = sample step, recorded quantities and health check, "
+      "steps at rebuild(1x) ms each; checks/1k: steps per 1,000 whose skin check read the contact nodes, the "
+      "others skipped it by the bound on the nodes' moves); recording = sample step, recorded quantities and "
+      "health check, "
       "amortised per step; peak memory of the whole process so far: %.1f MiB\n",
       max_rss_mb());
 }

@@ -385,6 +385,58 @@ TEST(ContactModel, SkinRebuildsOnlyAfterHalfTheSkin) {
 
 // The paper's grain (PHYSICS.md section 0): a boundary node of about 3e-8 kg on springs of about
 // 2 E_p t gives a contact limit of about 1.3e-7 s, below the element limit.
+// The exact skin check at every evaluation, as ContactModel::evaluate does it, for comparison
+// with the Stepper path (add_forces and after_update), which skips the check while the bound on
+// the nodes' moves stays under half the skin.
+class CheckEveryStep final : public ForceContributor {
+ public:
+  explicit CheckEveryStep(ContactModel& c) : c_(c) {}
+  void add_forces(const State& /*state*/, const NodeView& view, double dt) override { c_.evaluate(view, dt); }
+  double potential_energy() const override { return c_.potential_energy(); }
+  double dissipated_last_step() const override { return c_.dissipated_last_step(); }
+
+ private:
+  ContactModel& c_;
+};
+
+TEST(ContactModel, MoveBoundSkipsSkinChecksWithoutChangingTheRebuilds) {
+  Collision a, b;
+  ContactModel bounded(a.model.mesh, a.model.thickness, a.params);
+  ContactModel exact(b.model.mesh, b.model.thickness, b.params);
+  CheckEveryStep every(exact);
+  Stepper sa(a.model, a.state, 2e-8), sb(b.model, b.state, 2e-8);
+  sa.add_contributor(bounded);
+  sb.add_contributor(every);
+  std::size_t differ = 0;
+  for (int s = 0; s < 400; ++s) {
+    sa.step(s % 50 == 0);  // sample steps take the full integration loop
+    sb.step(s % 50 == 0);
+    ASSERT_EQ(bounded.rebuilds(), exact.rebuilds()) << "step " << s;
+  }
+  for (std::size_t i = 0; i < a.state.x.size(); ++i)
+    differ += a.state.x[i] != b.state.x[i] || a.state.y[i] != b.state.y[i];
+  EXPECT_EQ(differ, 0u);
+  EXPECT_GT(bounded.rebuilds(), 2u);  // the grains moved through the skin several times
+  EXPECT_EQ(exact.skin_checks(), exact.evaluations());
+  EXPECT_LT(bounded.skin_checks(), bounded.evaluations() / 2);
+  std::printf(
+      "%llu rebuilds in 400 steps in both; skin checks that read the nodes: %llu with the bound, %llu "
+      "without\n",
+      static_cast<unsigned long long>(bounded.rebuilds()),
+      static_cast<unsigned long long>(bounded.skin_checks()),
+      static_cast<unsigned long long>(exact.skin_checks()));
+
+  // A node moved by hand between steps by more than the skin: after forget_move_bound() the next
+  // step checks the nodes and rebuilds.
+  const std::uint64_t before = bounded.rebuilds();
+  sa.step();
+  ASSERT_EQ(bounded.rebuilds(), before);
+  for (Index v = 0; v < 19; ++v) a.state.x[v] += 2.0 * bounded.skin();
+  bounded.forget_move_bound();
+  sa.step();
+  EXPECT_EQ(bounded.rebuilds(), before + 1);
+}
+
 TEST(ContactTimeStep, PaperGrainIsLimitedByContact) {
   Model model;
   model.materials.push_back(contact_test::elastic("grain", 1150.0, 0.4e9, 0.4));

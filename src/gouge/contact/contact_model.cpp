@@ -9,6 +9,7 @@
 #include "gouge/contact/contact_law.hpp"
 #include "gouge/contact/proximity.hpp"
 #include "gouge/core/error.hpp"
+#include "gouge/solver/state.hpp"
 
 namespace gouge {
 
@@ -57,8 +58,7 @@ std::size_t ContactModel::active_point_count() const {
   return n;
 }
 
-bool ContactModel::needs_rebuild(const double* x, const double* y) const {
-  if (!built_) return true;
+double ContactModel::worst_move2(const double* x, const double* y) const {
   const Index n = static_cast<Index>(ct_.contact_nodes.size());
   const Index* nodes = ct_.contact_nodes.data();
   const double* xb = x_build_.data();
@@ -69,8 +69,22 @@ bool ContactModel::needs_rebuild(const double* x, const double* y) const {
     const double dx = x[nodes[k]] - xb[k], dy = y[nodes[k]] - yb[k];
     worst = std::max(worst, dx * dx + dy * dy);
   }
+  return worst;
+}
+
+void ContactModel::check_skin(const double* x, const double* y, bool use_bound) {
   const double half = 0.5 * skin_;
-  return !(worst <= half * half);  // also rebuilds (and then fails) on non-finite positions
+  // Skipped only with a margin far above the rounding of the positions' updates since the last
+  // check (about 1e-17 m per step), so that the bound cannot mask a move the check would see.
+  if (built_ && use_bound && moved_ <= half * (1.0 - 1e-6)) return;
+  ++skin_checks_;
+  const double worst = built_ ? worst_move2(x, y) : INFINITY;
+  if (!(worst <= half * half)) {  // also rebuilds (and then fails) on non-finite positions
+    rebuild(x, y);
+    moved_ = 0.0;
+  } else {
+    moved_ = std::sqrt(worst);
+  }
 }
 
 void ContactModel::rebuild(const double* x, const double* y) {
@@ -176,14 +190,31 @@ void ContactModel::prepare_parts(int parts) {
   }
 }
 
-void ContactModel::add_forces(const State& /*state*/, const NodeView& view, double dt) {
-  evaluate(view, dt);
+void ContactModel::add_forces(const State& state, const NodeView& view, double dt) {
+  check_skin(view.x, view.y, bound_step_ == state.step && bound_x_ == view.x);
+  bound_step_ = state.step;
+  bound_x_ = view.x;
+  evaluate_checked(view, dt);
+}
+
+void ContactModel::after_update(const State& state, double max_move) {
+  if (bound_step_ != no_bound && state.step == bound_step_ + 1 && state.x.data() == bound_x_) {
+    moved_ += max_move;
+    bound_step_ = state.step;
+  } else {
+    bound_step_ = no_bound;
+  }
 }
 
 void ContactModel::evaluate(const NodeView& view, double dt) {
+  check_skin(view.x, view.y, false);
+  bound_step_ = no_bound;
+  evaluate_checked(view, dt);
+}
+
+void ContactModel::evaluate_checked(const NodeView& view, double dt) {
   const double* x = view.x;
   const double* y = view.y;
-  if (needs_rebuild(x, y)) rebuild(x, y);
   ++evaluations_;
 
   // The targets in contiguous parts, one per thread (prepare_parts).
@@ -615,6 +646,7 @@ void ContactModel::restore(const Blob& blob) {
   for (auto& r : records_) r.clear();
   potential_ = dissipated_ = 0.0;
   built_ = blob.get_int("contact_built") != 0;
+  bound_step_ = no_bound;
   const auto& pairs = blob.get_ints("contact_pairs");
   pairs_.clear();
   for (std::size_t k = 0; k + 1 < pairs.size(); k += 2) {

@@ -97,12 +97,22 @@ class ContactModel final : public ForceContributor {
 
   // ForceContributor: one evaluation at positions view.x/y and velocities view.vx/vy (v^{n-1/2}),
   // adding the contact forces to view.fx/fy and advancing the friction history by dt.
+  // Through the Stepper the skin check of step 1 below reads the contact nodes only when a bound on
+  // their moves since the last check could exceed skin/2 (after_update); the rebuilds happen at
+  // exactly the same steps as with a check at every step.
   void add_forces(const State& state, const NodeView& view, double dt) override;
+  // Adds max_move to the bound on the contact nodes' moves since the pairs were built, if this
+  // follows the add_forces call of the step just taken (state.step one more) on the same arrays.
+  void after_update(const State& state, double max_move) override;
   double potential_energy() const override { return potential_; }
   double dissipated_last_step() const override { return dissipated_; }
 
-  // The same as add_forces, without a State (tests, tools).
+  // The same as add_forces, without a State (tests, tools): the skin check always reads every
+  // contact node.
   void evaluate(const NodeView& view, double dt);
+  // Forgets the bound on the nodes' moves, so that the next evaluation checks every contact node:
+  // for code that moves nodes between Stepper steps other than by Stepper::step.
+  void forget_move_bound() { bound_step_ = no_bound; }
 
   // Changes the friction coefficient of a pair of body kinds from the next evaluation on.
   void set_friction(BodyKind a, BodyKind b, double mu);
@@ -112,6 +122,8 @@ class ContactModel final : public ForceContributor {
 
   // Statistics.
   std::uint64_t evaluations() const { return evaluations_; }
+  // Evaluations whose skin check read the contact nodes (the others were skipped by the bound).
+  std::uint64_t skin_checks() const { return skin_checks_; }
   std::uint64_t rebuilds() const { return rebuilds_; }
   std::size_t pair_count() const { return pairs_.size(); }
   // (target, contactor) roles of the pairs that the narrow phase tests: those whose target edge was
@@ -177,7 +189,19 @@ class ContactModel final : public ForceContributor {
   }
   static double tangential_dissipation(const ContactPoint& p, const NodeView& view, double dt);
   void rebuild(const double* x, const double* y);
-  bool needs_rebuild(const double* x, const double* y) const;
+  // The largest squared move of a contact node since the last build (m^2).
+  double worst_move2(const double* x, const double* y) const;
+  // The skin check and any rebuild; use_bound: the bound moved_ may stand in for reading the nodes.
+  void check_skin(const double* x, const double* y, bool use_bound);
+  // add_forces and evaluate after their skin checks.
+  void evaluate_checked(const NodeView& view, double dt);
+  // Bound on every contact node's move since the last build (m), valid for the positions of step
+  // bound_step_ in the array bound_x_ (no_bound: none).
+  static constexpr std::uint64_t no_bound = ~std::uint64_t{0};
+  double moved_ = 0.0;
+  std::uint64_t bound_step_ = no_bound;
+  const double* bound_x_ = nullptr;
+  std::uint64_t skin_checks_ = 0;
   // old: the thread's position in history_ (advanced past this target's entries); old_end: its end.
   void evaluate_target(Index t, const Frame* frames, const NodeView& view, double dt, const History*& old,
                        const History* old_end, std::vector<ContactPoint>& out,

@@ -18,8 +18,10 @@ class ForceContributor {
   virtual double potential_energy() const { return 0.0; }
   // Energy dissipated in the last call (J), e.g. frictional work; added to the ledger.
   virtual double dissipated_last_step() const { return 0.0; }
-  // Called after positions have been updated (e.g. for a Verlet-skin check).
-  virtual void after_update(const State& /*state*/) {}
+  // Called by Stepper::step after it has updated the positions (state.step is then the new step
+  // count). max_move (m) bounds how far any node moved in that step (dt times the largest nodal
+  // speed; infinite if a velocity is not finite), e.g. to skip a Verlet-skin check.
+  virtual void after_update(const State& /*state*/, double /*max_move*/) {}
 };
 
 }  // namespace gouge

@@ -1,5 +1,6 @@
 #include "gouge/solver/stepper.hpp"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <numeric>
@@ -348,6 +349,10 @@ void Stepper::step(bool sample) {
     return ex * bx + ey * by;
   };
   double ext_power = 0.0, reaction_power = 0.0, damping_power = 0.0, kinetic = 0.0;
+  // The largest |v^{n+1/2}|^2 of any node (a max reduction, nearly free in the loops below) and the
+  // sum of them all (non-finite as soon as one velocity is): dt |v|max bounds every node's move
+  // in this step, for the contributors' skin checks (ForceContributor::after_update).
+  double speed2_max = 0.0, speed2_sum = 0.0;
   // Without gravity or sampling, only the constrained and loaded nodes add to the external and
   // reaction power sums (and no kinetic energy is needed). Those nodes are done first, with the
   // arithmetic of the full loop below in its ascending node order (the same sums on one thread),
@@ -365,17 +370,24 @@ void Stepper::step(bool sample) {
       double vxn, vyn, bx, by;
       ext_power += full_update(i, reaction_power, vxn, vyn, bx, by);
       if (alpha != 0.0) damping_power += alpha * mass[i] * (bx * bx + by * by);
+      const double v2 = vxn * vxn + vyn * vyn;
+      speed2_max = std::max(speed2_max, v2);
+      speed2_sum += v2;
       kept[4 * k] = vxn;
       kept[4 * k + 1] = vyn;
       kept[4 * k + 2] = x[i] + dt * vxn;
       kept[4 * k + 3] = y[i] + dt * vyn;
     }
     if (alpha == 0.0) {
-#pragma omp parallel for simd schedule(simd : static) if (n >= parallel_nodes)
+#pragma omp parallel for simd schedule(simd : static) reduction(max : speed2_max) reduction(+ : speed2_sum) \
+    if (n >= parallel_nodes)
       for (Index i = 0; i < n; ++i) {
         // The free update of the full loop with zero gravity and no load: f + (m * 0 + 0) = f.
         const double vxn = (c1 * vx[i] + dt * fx[i] * inv[i]) * c2;
         const double vyn = (c1 * vy[i] + dt * fy[i] * inv[i]) * c2;
+        const double v2 = vxn * vxn + vyn * vyn;
+        speed2_max = speed2_max > v2 ? speed2_max : v2;
+        speed2_sum += v2;
         vx[i] = vxn;
         vy[i] = vyn;
         x[i] += dt * vxn;
@@ -384,11 +396,15 @@ void Stepper::step(bool sample) {
     } else {
       const double* free_mass = free_mass_.data();
       double damping_free = 0.0;
-#pragma omp parallel for simd schedule(simd : static) reduction(+ : damping_free) if (n >= parallel_nodes)
+#pragma omp parallel for simd schedule(simd : static) reduction(+ : damping_free, speed2_sum) \
+    reduction(max : speed2_max) if (n >= parallel_nodes)
       for (Index i = 0; i < n; ++i) {
         const double vxo = vx[i], vyo = vy[i];
         const double vxn = (c1 * vxo + dt * fx[i] * inv[i]) * c2;
         const double vyn = (c1 * vyo + dt * fy[i] * inv[i]) * c2;
+        const double v2 = vxn * vxn + vyn * vyn;
+        speed2_max = speed2_max > v2 ? speed2_max : v2;
+        speed2_sum += v2;
         const double bx = 0.5 * (vxo + vxn), by = 0.5 * (vyo + vyn);
         damping_free += alpha * free_mass[i] * (bx * bx + by * by);
         vx[i] = vxn;
@@ -406,12 +422,16 @@ void Stepper::step(bool sample) {
       y[i] = kept[4 * k + 3];
     }
   } else {
-#pragma omp parallel for schedule(static) reduction(+ : ext_power, reaction_power, damping_power, kinetic) \
+#pragma omp parallel for schedule(static) \
+    reduction(+ : ext_power, reaction_power, damping_power, kinetic, speed2_sum) reduction(max : speed2_max) \
     if (n >= parallel_nodes)
     for (Index i = 0; i < n; ++i) {
       const double m = mass[i];
       double vxn, vyn, bx, by;
       ext_power += full_update(i, reaction_power, vxn, vyn, bx, by);
+      const double s2 = vxn * vxn + vyn * vyn;
+      speed2_max = std::max(speed2_max, s2);
+      speed2_sum += s2;
       const double v2 = bx * bx + by * by;
       damping_power += alpha * m * v2;
       kinetic += 0.5 * m * v2;
@@ -464,7 +484,10 @@ void Stepper::step(bool sample) {
   led.contact_dissipation += inc.contact_dissipation;
   state_.step += 1;
   state_.time += dt;
-  for (ForceContributor* c : contributors_) c->after_update(state_);
+  // Every node moved by dt v^{n+1/2} in this step: dt |v|max bounds the moves (infinite if a
+  // velocity is not finite, so that a contributor falls back to its exact check).
+  const double max_move = std::isfinite(speed2_sum) ? dt * std::sqrt(speed2_max) : INFINITY;
+  for (ForceContributor* c : contributors_) c->after_update(state_, max_move);
   mark(StepTimings::after_update);
   if (timing_) {
     ++timings_.steps;

@@ -27,6 +27,7 @@ CompositeSet build_composite_set(const Mesh& mesh, std::span<const Index> body_l
   s.gather = build_node_gather(flat, 6, colour, s.element, mesh.node_count());
   // The gather's slots are numbered k * n + i: renumber them to the blocked layout.
   for (Index& slot : s.gather.slot) slot = static_cast<Index>(CompositeSet::slot(slot / n, slot % n));
+  s.gather.group_by_count();
   const std::size_t nb = (n + CompositeSet::lanes - 1) / CompositeSet::lanes;
   s.blocks.resize(nb);
   s.force_x.assign(6 * CompositeSet::lanes * nb, 0.0);

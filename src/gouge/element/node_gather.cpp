@@ -35,7 +35,31 @@ NodeGather build_node_gather(std::span<const Index> element_nodes, int nodes_per
     g.slot.insert(g.slot.end(), first, last);
     g.begin.push_back(static_cast<Index>(g.slot.size()));
   }
+  g.group_by_count();
   return g;
+}
+
+void NodeGather::group_by_count() {
+  const std::size_t m = node.size();
+  std::vector<Index> order(m);
+  for (std::size_t k = 0; k < m; ++k) order[k] = static_cast<Index>(k);
+  auto count = [&](Index k) { return begin[k + 1] - begin[k]; };
+  std::stable_sort(order.begin(), order.end(), [&](Index a, Index b) { return count(a) < count(b); });
+  groups.clear();
+  grouped_node.clear();
+  grouped_slot.clear();
+  grouped_node.reserve(m);
+  grouped_slot.reserve(slot.size());
+  for (std::size_t q = 0; q < m; ++q) {
+    const Index k = order[q];
+    const Index c = count(k);
+    if (groups.empty() || groups.back().count != c) {
+      groups.push_back({c, static_cast<Index>(q), 0, static_cast<Index>(grouped_slot.size())});
+    }
+    ++groups.back().size;
+    grouped_node.push_back(node[k]);
+    grouped_slot.insert(grouped_slot.end(), slot.begin() + begin[k], slot.begin() + begin[k + 1]);
+  }
 }
 
 NodeGather build_node_gather(std::span<const Index> element_nodes, int nodes_per_element,
@@ -51,22 +75,80 @@ NodeGather build_node_gather(std::span<const Index> element_nodes, int nodes_per
   return build_node_gather(nodes, nodes_per_element, c, node_count);
 }
 
-void NodeGather::add(const double* bx, const double* by, double* fx, double* fy) const {
-  const Index m = static_cast<Index>(node.size());
-  const Index* b = begin.data();
-  const Index* s = slot.data();
-  const Index* nd = node.data();
-#pragma omp for schedule(static)
+namespace {
+
+// The nodes nd[0 .. m-1] with C slots each (s[C k] ... s[C k + C - 1] for node k), work-shared.
+template <int C>
+void add_fixed(const Index* nd, const Index* s, Index m, const double* bx, const double* by, double* fx,
+               double* fy) {
+#pragma omp for schedule(static) nowait
   for (Index k = 0; k < m; ++k) {
     const Index v = nd[k];
+    const Index* sk = s + static_cast<std::size_t>(C) * k;
     double x = fx[v], y = fy[v];
-    for (Index j = b[k]; j < b[k + 1]; ++j) {
-      x += bx[s[j]];
-      y += by[s[j]];
+    for (int j = 0; j < C; ++j) {
+      x += bx[sk[j]];
+      y += by[sk[j]];
     }
     fx[v] = x;
     fy[v] = y;
   }
+}
+
+void add_any(Index c, const Index* nd, const Index* s, Index m, const double* bx, const double* by,
+             double* fx, double* fy) {
+#pragma omp for schedule(static) nowait
+  for (Index k = 0; k < m; ++k) {
+    const Index v = nd[k];
+    const Index* sk = s + static_cast<std::size_t>(c) * k;
+    double x = fx[v], y = fy[v];
+    for (Index j = 0; j < c; ++j) {
+      x += bx[sk[j]];
+      y += by[sk[j]];
+    }
+    fx[v] = x;
+    fy[v] = y;
+  }
+}
+
+}  // namespace
+
+void NodeGather::add(const double* bx, const double* by, double* fx, double* fy) const {
+  // Each node is written once, by one thread: the groups' loops need no barrier between them.
+  for (const Group& g : groups) {
+    const Index* nd = grouped_node.data() + g.first;
+    const Index* s = grouped_slot.data() + g.slots;
+    switch (g.count) {
+      case 1:
+        add_fixed<1>(nd, s, g.size, bx, by, fx, fy);
+        break;
+      case 2:
+        add_fixed<2>(nd, s, g.size, bx, by, fx, fy);
+        break;
+      case 3:
+        add_fixed<3>(nd, s, g.size, bx, by, fx, fy);
+        break;
+      case 4:
+        add_fixed<4>(nd, s, g.size, bx, by, fx, fy);
+        break;
+      case 5:
+        add_fixed<5>(nd, s, g.size, bx, by, fx, fy);
+        break;
+      case 6:
+        add_fixed<6>(nd, s, g.size, bx, by, fx, fy);
+        break;
+      case 7:
+        add_fixed<7>(nd, s, g.size, bx, by, fx, fy);
+        break;
+      case 8:
+        add_fixed<8>(nd, s, g.size, bx, by, fx, fy);
+        break;
+      default:
+        add_any(g.count, nd, s, g.size, bx, by, fx, fy);
+        break;
+    }
+  }
+#pragma omp barrier
 }
 
 }  // namespace gouge

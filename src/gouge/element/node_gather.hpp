@@ -21,9 +21,26 @@ struct NodeGather {
   std::vector<Index> begin;  // slots of node[k]: slot[begin[k]] ... slot[begin[k + 1] - 1]
   std::vector<Index> slot;   // in colour order
 
-  // fx[node[k]] += bx[s] for the slots s of node[k] in order (the same for y). Call inside an
-  // OpenMP parallel region (work-shared loop with its closing barrier) or outside one.
+  // The same nodes grouped by their number of slots (then ascending), for the loop of add(): one
+  // loop per group with a trip count fixed at compile time, so that the branch closing a node's
+  // loop is not mispredicted at every node whose slot count differs from the last one's.
+  struct Group {
+    Index count;  // slots per node
+    Index first;  // the group's nodes are grouped_node[first] ... grouped_node[first + size - 1]
+    Index size;
+    Index slots;  // their slots are grouped_slot[slots] ... grouped_slot[slots + size * count - 1]
+  };
+  std::vector<Group> groups;
+  std::vector<Index> grouped_node;
+  std::vector<Index> grouped_slot;  // count slots per node, each node's in colour order
+
+  // fx[node[k]] += bx[s] for the slots s of node[k] in order (the same for y): each node's sum is
+  // the one of a loop over node/begin/slot, bit for bit. Call inside an OpenMP parallel region
+  // (work-shared loops, a barrier at the end) or outside one.
   void add(const double* bx, const double* by, double* fx, double* fy) const;
+
+  // Fills groups, grouped_node and grouped_slot from node, begin and slot.
+  void group_by_count();
 };
 
 // element_nodes: nodes_per_element node indices per element, in the kernel's element order;

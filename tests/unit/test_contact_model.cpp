@@ -300,11 +300,12 @@ struct Collision {
   }
 };
 
-std::vector<double> run_collision(int threads, int steps, bool restart) {
+std::vector<double> run_collision(int threads, int steps, bool restart, std::vector<double> shares = {}) {
   const int saved = omp_get_max_threads();
   omp_set_num_threads(threads);
   Collision c;
   auto contact = std::make_unique<ContactModel>(c.model.mesh, c.model.thickness, c.params);
+  if (!shares.empty()) contact->set_part_shares(shares);
   Stepper stepper(c.model, c.state, 2e-8);
   stepper.add_contributor(*contact);
   std::size_t most = 0;
@@ -339,6 +340,27 @@ TEST(ContactModel, ResultsDoNotDependOnTheNumberOfThreads) {
   EXPECT_EQ(differ, 0u) << "positions differ between 1 and 2 threads";
   std::printf("up to %.0f active points; %zu of %zu values differ between 1 and 2 threads\n", one.back(),
               differ, one.size());
+}
+
+// The narrow phase's split among the threads (balanced by measured speed in a run) moves only work
+// between them: skewed and three-way splits give the one-thread positions bit for bit.
+TEST(ContactModel, ResultsDoNotDependOnHowTheTargetsAreSplitAmongTheThreads) {
+  const std::vector<double> one = run_collision(1, 400, false);
+  for (const std::vector<double>& shares :
+       {std::vector<double>{0.1, 0.9}, std::vector<double>{0.9, 0.1}, std::vector<double>{1.0, 3.0, 0.5}}) {
+    const std::vector<double> split = run_collision(static_cast<int>(shares.size()), 400, false, shares);
+    ASSERT_EQ(one.size(), split.size());
+    std::size_t differ = 0;
+    for (std::size_t i = 0; i < one.size(); ++i) differ += one[i] != split[i];
+    EXPECT_EQ(differ, 0u) << shares.size() << " threads, first share " << shares[0];
+  }
+}
+
+TEST(ContactModel, SetPartSharesRejectsNonPositiveShares) {
+  Collision c;
+  ContactModel contact(c.model.mesh, c.model.thickness, c.params);
+  EXPECT_THROW(contact.set_part_shares({0.5, 0.0}), gouge::Error);
+  EXPECT_THROW(contact.set_part_shares({-1.0, 2.0}), gouge::Error);
 }
 
 TEST(ContactModel, RestartGivesTheSameResult) {

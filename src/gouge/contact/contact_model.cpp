@@ -3,6 +3,7 @@
 #include <omp.h>
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <map>
 
@@ -161,11 +162,57 @@ void ContactModel::build_adjacency() {
   parts_ = 0;  // the parts and their frame slots follow the new candidates (prepare_parts)
 }
 
+void ContactModel::set_part_shares(std::vector<double> shares) {
+  double sum = 0.0;
+  for (double share : shares) {
+    if (!(share > 0.0) || !std::isfinite(share)) fail("contact: part share {} must be > 0", share);
+    sum += share;
+  }
+  for (double& share : shares) share /= sum;
+  fixed_shares_ = !shares.empty();
+  part_share_ = std::move(shares);
+  parts_ = 0;  // split again at the next evaluation
+}
+
+void ContactModel::update_part_shares() {
+  const std::size_t np = static_cast<std::size_t>(parts_);
+  if (fixed_shares_ && part_share_.size() == np) return;
+  if (part_share_.size() != np || part_seconds_.size() != np || part_candidates_.size() != np) {
+    part_share_.assign(np, 1.0 / static_cast<double>(np));
+    return;
+  }
+  // Too few evaluations since the last split for a timing that means anything: keep it.
+  if (part_steps_ < 64) return;
+  std::vector<double> speed(np, 0.0);
+  double sum = 0.0;
+  for (std::size_t k = 0; k < np; ++k) {
+    if (!(part_seconds_[k] > 0.0) || !(part_candidates_[k] > 0.0)) return;
+    speed[k] = part_candidates_[k] / part_seconds_[k];
+    sum += speed[k];
+  }
+  const double equal = 1.0 / static_cast<double>(np);
+  double total = 0.0;
+  for (std::size_t k = 0; k < np; ++k) {
+    const double share = 0.5 * part_share_[k] + 0.5 * speed[k] / sum;
+    part_share_[k] = std::clamp(share, 0.5 * equal, 2.0 * equal);
+    total += part_share_[k];
+  }
+  for (double& share : part_share_) share /= total;
+}
+
 void ContactModel::prepare_parts(int parts) {
   const Index n = ct_.size();
+  const std::size_t np = static_cast<std::size_t>(parts);
   parts_ = parts;
-  part_begin_.resize(static_cast<std::size_t>(parts) + 1);
+  update_part_shares();
+  part_begin_.resize(np + 1);
   for (int k = 0; k <= parts; ++k) part_begin_[static_cast<std::size_t>(k)] = candidate_split(k, parts);
+  part_seconds_.assign(np, 0.0);
+  part_candidates_.resize(np);
+  for (std::size_t k = 0; k < np; ++k)
+    part_candidates_[k] =
+        static_cast<double>(adjacency_begin_[part_begin_[k + 1]] - adjacency_begin_[part_begin_[k]]);
+  part_steps_ = 0;
   part_contactors_.resize(static_cast<std::size_t>(parts));
   part_frames_.resize(static_cast<std::size_t>(parts));
   // Each part's distinct contactors, in the order its candidates first name them (the order its
@@ -254,79 +301,92 @@ void ContactModel::evaluate_checked(const NodeView& view, double dt) {
   late_work_.resize(np);
   std::uint64_t overflows = 0;
   const Index ppe = static_cast<Index>(params_.points_per_edge);
-#pragma omp parallel reduction(+ : overflows) if (parts > 1)
-  for (int part = omp_get_thread_num(); part < parts; part += omp_get_num_threads()) {
-    const std::size_t k = static_cast<std::size_t>(part);
-    std::vector<ContactPoint>& out = records_[k];
-    std::vector<History>& history_out = history_new_[k];
-    std::vector<double>& work = work_[k];
-    std::vector<double>& late = late_work_[k];
-    late.clear();
-    for (const ContactPoint& p : out) late.push_back(tangential_dissipation(p, view, dt));
-    out.clear();
-    history_out.clear();
-    work.clear();
-    // Frames of this configuration for this part's contactors.
-    const std::vector<Index>& contactors = part_contactors_[k];
-    Frame* frames = part_frames_[k].data();
-    for (std::size_t q = 0; q < contactors.size(); ++q) {
-      const Index i = contactors[q];
-      const Tri3& t = ct_.nodes[i];
-      const double x0 = x[t[0]], y0 = y[t[0]];
-      const double g11 = x[t[1]] - x0, g12 = x[t[2]] - x0;
-      const double g21 = y[t[1]] - y0, g22 = y[t[2]] - y0;
-      const double inv = 1.0 / (g11 * g22 - g12 * g21);
-      frames[q] = {x0, y0, g22 * inv, -g12 * inv, -g21 * inv, g11 * inv, t, i};
-    }
-    const Index first = part_begin_[k], last = part_begin_[k + 1];
-    // The last evaluation's entries of this range start at its first target's first point.
-    const Index first_point = ct_.edge_begin[first] * ppe;
-    const History* old_end = history_.data() + history_.size();
-    const History* old = std::partition_point(static_cast<const History*>(history_.data()), old_end,
-                                              [&](const History& h) { return h.point < first_point; });
-    // The contactor frames are read at random (the candidates of a target are its neighbours in
-    // space, not in memory): they are prefetched a fixed number of candidates ahead, so that their
-    // cache misses overlap instead of stalling the narrow phase one by one.
-    constexpr Index prefetch_ahead = 48;
-    const Index candidates_end = adjacency_begin_[last];
-    Index prefetched = adjacency_begin_[first];
-    for (Index t = first; t < last; ++t) {
-      const Index goal = std::min(adjacency_begin_[t + 1] + prefetch_ahead, candidates_end);
-      for (; prefetched < goal; ++prefetched) {
-        __builtin_prefetch(&frames[adjacency_[prefetched].slot]);
-      }
-      if (adjacency_begin_[t] != adjacency_begin_[t + 1])
-        evaluate_target(t, frames, view, dt, old, old_end, out, history_out, overflows);
-    }
-    // The early half of each new record's frictional work (velocities of this call).
-    for (const ContactPoint& p : out) work.push_back(tangential_dissipation(p, view, dt));
-  }
-  history_overflows_ += overflows;
-  for (const auto& late : late_work_) {
-    for (double w : late) dissipated += w;
-  }
-  history_.clear();
-  for (const auto& h : history_new_) history_.insert(history_.end(), h.begin(), h.end());
-
-  // Deterministic scatter in target order.
   double* fx = view.fx;
   double* fy = view.fy;
   double potential = 0.0;
-  for (std::size_t b = 0; b < records_.size(); ++b) {
-    for (std::size_t k = 0; k < records_[b].size(); ++k) {
-      const ContactPoint& p = records_[b][k];
-      const double wa = 1.0 - p.s, wb = p.s;
-      fx[p.a] += wa * p.force.x;
-      fy[p.a] += wa * p.force.y;
-      fx[p.b] += wb * p.force.x;
-      fy[p.b] += wb * p.force.y;
-      for (int i = 0; i < 3; ++i) {
-        fx[p.c[i]] -= p.lambda[i] * p.force.x;
-        fy[p.c[i]] -= p.lambda[i] * p.force.y;
+  history_next_.clear();
+  const bool timed = parts > 1;
+  // Each part's results (forces on the nodes, potential, late work, history) are added in part
+  // order, in an ordered block as soon as the part is done and the one before it has added its
+  // own: the first parts' scatter overlaps the last ones' narrow phase, and the sums are those of
+  // one pass in target order.
+#pragma omp parallel reduction(+ : overflows) if (parts > 1)
+  {
+#pragma omp for ordered schedule(static, 1)
+    for (int part = 0; part < parts; ++part) {
+      using clock = std::chrono::steady_clock;
+      const clock::time_point start = timed ? clock::now() : clock::time_point{};
+      const std::size_t k = static_cast<std::size_t>(part);
+      std::vector<ContactPoint>& out = records_[k];
+      std::vector<History>& history_out = history_new_[k];
+      std::vector<double>& work = work_[k];
+      std::vector<double>& late = late_work_[k];
+      late.clear();
+      for (const ContactPoint& p : out) late.push_back(tangential_dissipation(p, view, dt));
+      out.clear();
+      history_out.clear();
+      work.clear();
+      // Frames of this configuration for this part's contactors.
+      const std::vector<Index>& contactors = part_contactors_[k];
+      Frame* frames = part_frames_[k].data();
+      for (std::size_t q = 0; q < contactors.size(); ++q) {
+        const Index i = contactors[q];
+        const Tri3& t = ct_.nodes[i];
+        const double x0 = x[t[0]], y0 = y[t[0]];
+        const double g11 = x[t[1]] - x0, g12 = x[t[2]] - x0;
+        const double g21 = y[t[1]] - y0, g22 = y[t[2]] - y0;
+        const double inv = 1.0 / (g11 * g22 - g12 * g21);
+        frames[q] = {x0, y0, g22 * inv, -g12 * inv, -g21 * inv, g11 * inv, t, i};
       }
-      potential += p.energy;
-      dissipated += work_[b][k];
+      const Index first = part_begin_[k], last = part_begin_[k + 1];
+      // The last evaluation's entries of this range start at its first target's first point.
+      const Index first_point = ct_.edge_begin[first] * ppe;
+      const History* old_end = history_.data() + history_.size();
+      const History* old = std::partition_point(static_cast<const History*>(history_.data()), old_end,
+                                                [&](const History& h) { return h.point < first_point; });
+      // The contactor frames are read at random (the candidates of a target are its neighbours in
+      // space, not in memory): they are prefetched a fixed number of candidates ahead, so that their
+      // cache misses overlap instead of stalling the narrow phase one by one.
+      constexpr Index prefetch_ahead = 48;
+      const Index candidates_end = adjacency_begin_[last];
+      Index prefetched = adjacency_begin_[first];
+      for (Index t = first; t < last; ++t) {
+        const Index goal = std::min(adjacency_begin_[t + 1] + prefetch_ahead, candidates_end);
+        for (; prefetched < goal; ++prefetched) {
+          __builtin_prefetch(&frames[adjacency_[prefetched].slot]);
+        }
+        if (adjacency_begin_[t] != adjacency_begin_[t + 1])
+          evaluate_target(t, frames, view, dt, old, old_end, out, history_out, overflows);
+      }
+      // The early half of each new record's frictional work (velocities of this call).
+      for (const ContactPoint& p : out) work.push_back(tangential_dissipation(p, view, dt));
+      if (timed) part_seconds_[k] += std::chrono::duration<double>(clock::now() - start).count();
+#pragma omp ordered
+      {
+        for (double w : late) dissipated += w;
+        for (const ContactPoint& p : out) {
+          const double wa = 1.0 - p.s, wb = p.s;
+          fx[p.a] += wa * p.force.x;
+          fy[p.a] += wa * p.force.y;
+          fx[p.b] += wb * p.force.x;
+          fy[p.b] += wb * p.force.y;
+          for (int i = 0; i < 3; ++i) {
+            fx[p.c[i]] -= p.lambda[i] * p.force.x;
+            fy[p.c[i]] -= p.lambda[i] * p.force.y;
+          }
+          potential += p.energy;
+        }
+        history_next_.insert(history_next_.end(), history_out.begin(), history_out.end());
+      }
     }
+  }
+  ++part_steps_;
+  history_overflows_ += overflows;
+  history_.swap(history_next_);
+  // The early halves after all the late ones, in target order (the order of the sums before the
+  // parts' results were added as they finished).
+  for (const auto& work : work_) {
+    for (double w : work) dissipated += w;
   }
   potential_ = potential;
   dissipated_ = dissipated;
@@ -336,10 +396,15 @@ Index ContactModel::candidate_split(int k, int parts) const {
   const Index n = ct_.size();
   if (k <= 0) return 0;
   if (k >= parts) return n;
-  // The first target whose candidates begin at or after k/parts of them all.
+  // The first target whose candidates begin at or after the share of them all of the parts
+  // before k (k/parts without shares).
   const std::uint64_t total = adjacency_begin_[n];
-  const Index goal =
-      static_cast<Index>(total * static_cast<std::uint64_t>(k) / static_cast<std::uint64_t>(parts));
+  Index goal = static_cast<Index>(total * static_cast<std::uint64_t>(k) / static_cast<std::uint64_t>(parts));
+  if (part_share_.size() == static_cast<std::size_t>(parts)) {
+    double before = 0.0;
+    for (int j = 0; j < k; ++j) before += part_share_[static_cast<std::size_t>(j)];
+    goal = static_cast<Index>(std::min(1.0, before) * static_cast<double>(total));
+  }
   const auto it = std::lower_bound(adjacency_begin_.begin(), adjacency_begin_.begin() + n, goal);
   return static_cast<Index>(it - adjacency_begin_.begin());
 }

@@ -114,6 +114,12 @@ class ContactModel final : public ForceContributor {
   // for code that moves nodes between Stepper steps other than by Stepper::step.
   void forget_move_bound() { bound_step_ = no_bound; }
 
+  // Fixes the split of the narrow phase among the threads: shares[k], the fraction of the candidate
+  // pairs for thread k (as many as threads, positive), from the next build on; an empty vector
+  // returns to the split balanced by measured speed. Results do not depend on it (for tests).
+  void set_part_shares(std::vector<double> shares);
+  const std::vector<double>& part_shares() const { return part_share_; }
+
   // Changes the friction coefficient of a pair of body kinds from the next evaluation on.
   void set_friction(BodyKind a, BodyKind b, double mu);
   const ContactParams& params() const { return params_; }
@@ -218,7 +224,7 @@ class ContactModel final : public ForceContributor {
   std::array<double, 16> point_s_{};  // s_k of the target points
   std::vector<Index> adjacency_begin_;
   // First target of part k of `parts` contiguous ranges with equal numbers of candidates.
-  Index candidate_split(int k, int parts) const;
+  Index candidate_split(int k, int parts) const;  // by part_share_ when it has `parts` entries
   std::vector<Candidate> adjacency_;
   std::vector<double> x_build_, y_build_;  // contact-node positions at the last build
   // The targets in `parts_` contiguous ranges (part k: targets [part_begin_[k], part_begin_[k+1]),
@@ -228,11 +234,23 @@ class ContactModel final : public ForceContributor {
   // parallel loop, the second thread's targets (the plates') read lines the first thread's core
   // held, which made its narrow phase twice as slow. Set up by prepare_parts() after a build or
   // when the thread count changes.
+  //
+  // The ranges are balanced by measured speed: each part's narrow phase is timed, and at every
+  // build the split gives each part candidates in proportion to the candidates per second it
+  // managed since the last one (part_share_, smoothed and kept within a factor 2 of an equal
+  // split). A core that the host slows down then gets less of the work. Results do not depend on
+  // the split: the buffers are joined in target order whatever the ranges.
   int parts_ = 0;
   std::vector<Index> part_begin_;
   std::vector<PerThread<Index>> part_contactors_;
   std::vector<PerThread<Frame>> part_frames_;
+  std::vector<double> part_share_;       // fraction of the candidates for each part, sum 1
+  std::vector<double> part_seconds_;     // narrow-phase time of each part since prepare_parts
+  std::vector<double> part_candidates_;  // candidates of each part at prepare_parts
+  std::uint64_t part_steps_ = 0;         // evaluations since prepare_parts
+  bool fixed_shares_ = false;            // set_part_shares
   void prepare_parts(int parts);
+  void update_part_shares();
   std::vector<std::uint8_t> body_kind_;  // per body
   // Friction history of the last evaluation: one entry per (target point, contactor body) in
   // contact, in target order (the entries of one target together, as written: contactor body by
@@ -241,6 +259,7 @@ class ContactModel final : public ForceContributor {
   // of the model. Each thread writes its own list (history_new_), joined in thread order, i.e.
   // target order, at the end of the evaluation.
   std::vector<History> history_;
+  std::vector<History> history_next_;             // joined in part order while the parts run
   std::vector<PerThread<History>> history_new_;   // per thread
   std::size_t point_count_ = 0;                   // target points of the model
   std::vector<PerThread<ContactPoint>> records_;  // per thread, in target order

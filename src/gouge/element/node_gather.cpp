@@ -77,26 +77,12 @@ NodeGather build_node_gather(std::span<const Index> element_nodes, int nodes_per
 
 namespace {
 
-// The nodes nd[0 .. m-1] with C slots each (s[C k] ... s[C k + C - 1] for node k), work-shared.
+// The nodes nd[0 .. m-1] with c slots each (s[c k] ... s[c k + c - 1] for node k), work-shared;
+// c is C when C > 0 (a trip count fixed at compile time), else `count`.
 template <int C>
-void add_fixed(const Index* nd, const Index* s, Index m, const double* bx, const double* by, double* fx,
-               double* fy) {
-#pragma omp for schedule(static) nowait
-  for (Index k = 0; k < m; ++k) {
-    const Index v = nd[k];
-    const Index* sk = s + static_cast<std::size_t>(C) * k;
-    double x = fx[v], y = fy[v];
-    for (int j = 0; j < C; ++j) {
-      x += bx[sk[j]];
-      y += by[sk[j]];
-    }
-    fx[v] = x;
-    fy[v] = y;
-  }
-}
-
-void add_any(Index c, const Index* nd, const Index* s, Index m, const double* bx, const double* by,
-             double* fx, double* fy) {
+void add_group(Index count, const Index* nd, const Index* s, Index m, const double* bx, const double* by,
+               double* fx, double* fy) {
+  const Index c = C > 0 ? static_cast<Index>(C) : count;
 #pragma omp for schedule(static) nowait
   for (Index k = 0; k < m; ++k) {
     const Index v = nd[k];
@@ -118,33 +104,34 @@ void NodeGather::add(const double* bx, const double* by, double* fx, double* fy)
   for (const Group& g : groups) {
     const Index* nd = grouped_node.data() + g.first;
     const Index* s = grouped_slot.data() + g.slots;
-    switch (g.count) {
+    const Index c = g.count;
+    switch (c) {
       case 1:
-        add_fixed<1>(nd, s, g.size, bx, by, fx, fy);
+        add_group<1>(c, nd, s, g.size, bx, by, fx, fy);
         break;
       case 2:
-        add_fixed<2>(nd, s, g.size, bx, by, fx, fy);
+        add_group<2>(c, nd, s, g.size, bx, by, fx, fy);
         break;
       case 3:
-        add_fixed<3>(nd, s, g.size, bx, by, fx, fy);
+        add_group<3>(c, nd, s, g.size, bx, by, fx, fy);
         break;
       case 4:
-        add_fixed<4>(nd, s, g.size, bx, by, fx, fy);
+        add_group<4>(c, nd, s, g.size, bx, by, fx, fy);
         break;
       case 5:
-        add_fixed<5>(nd, s, g.size, bx, by, fx, fy);
+        add_group<5>(c, nd, s, g.size, bx, by, fx, fy);
         break;
       case 6:
-        add_fixed<6>(nd, s, g.size, bx, by, fx, fy);
+        add_group<6>(c, nd, s, g.size, bx, by, fx, fy);
         break;
       case 7:
-        add_fixed<7>(nd, s, g.size, bx, by, fx, fy);
+        add_group<7>(c, nd, s, g.size, bx, by, fx, fy);
         break;
       case 8:
-        add_fixed<8>(nd, s, g.size, bx, by, fx, fy);
+        add_group<8>(c, nd, s, g.size, bx, by, fx, fy);
         break;
       default:
-        add_any(g.count, nd, s, g.size, bx, by, fx, fy);
+        add_group<0>(c, nd, s, g.size, bx, by, fx, fy);
         break;
     }
   }

@@ -356,6 +356,60 @@ TEST(ContactModel, ResultsDoNotDependOnHowTheTargetsAreSplitAmongTheThreads) {
   }
 }
 
+// The role filter keeps every role that can give a contact before the next build: with every node
+// moved by just under skin/2 from where the pairs were built (no rebuild), neighbouring grains
+// moving in opposite directions so that they close in by almost the whole skin, the contacts found
+// are those of a model with a skin of a whole grain diameter (nearly every neighbouring triangle a
+// candidate) built at the moved positions: the same points in the same contactors with the same
+// normal forces, bit for bit.
+TEST(ContactModel, RoleFilterKeepsEveryContactUntilTheNextBuild) {
+  Collision c;
+  {
+    ContactModel contact(c.model.mesh, c.model.thickness, c.params);
+    Stepper stepper(c.model, c.state, 2e-8);
+    stepper.add_contributor(contact);
+    for (int s = 0; s < 300; ++s) stepper.step();  // a packing with many contacts
+  }
+  ContactParams wide = c.params;
+  wide.skin = 1.6e-3;
+  Rng rng(11);
+  std::size_t compared = 0;
+  for (int trial = 0; trial < 6; ++trial) {
+    Arrays a(c.model.mesh);
+    a.x = c.state.x;
+    a.y = c.state.y;
+    ContactModel filtered(c.model.mesh, c.model.thickness, c.params);
+    filtered.evaluate(a.view(), 2e-8);  // built here
+    const double reach = 0.5 * filtered.skin() * (1.0 - 1e-9);
+    // Grains of the 7 x 7 block in a checkerboard, the two colours moving in opposite directions.
+    const double angle = rng.uniform(0.0, 2.0 * std::numbers::pi);
+    for (std::size_t v = 0; v < a.x.size(); ++v) {
+      const Index body = c.model.mesh.node_body[v];
+      const double sign = (body / 7 + body % 7) % 2 ? 1.0 : -1.0;
+      a.x[v] += sign * reach * std::cos(angle);
+      a.y[v] += sign * reach * std::sin(angle);
+    }
+    a.zero_forces();
+    filtered.evaluate(a.view(), 2e-8);
+    ASSERT_EQ(filtered.rebuilds(), 1u);
+    ContactModel reference(c.model.mesh, c.model.thickness, wide);
+    reference.evaluate(a.view(), 2e-8);
+    EXPECT_GT(reference.candidate_count(), 2 * filtered.candidate_count());
+    const std::vector<ContactPoint> got = filtered.contact_points(), want = reference.contact_points();
+    ASSERT_EQ(got.size(), want.size()) << "trial " << trial;
+    for (std::size_t k = 0; k < got.size(); ++k) {
+      EXPECT_EQ(got[k].target, want[k].target);
+      EXPECT_EQ(got[k].contactor, want[k].contactor);
+      EXPECT_EQ(got[k].s, want[k].s);
+      EXPECT_EQ(got[k].lambda, want[k].lambda);
+      EXPECT_EQ(got[k].normal_force, want[k].normal_force);
+    }
+    compared += got.size();
+  }
+  EXPECT_GT(compared, 600u);
+  std::printf("%zu contact points compared in 6 perturbed packings\n", compared);
+}
+
 TEST(ContactModel, SetPartSharesRejectsNonPositiveShares) {
   Collision c;
   ContactModel contact(c.model.mesh, c.model.thickness, c.params);

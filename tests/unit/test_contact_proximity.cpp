@@ -45,6 +45,22 @@ TEST(ContactProximity, SegmentTriangleDistanceMatchesSampling) {
   EXPECT_GT(touching, 30);  // crossing and contained segments were exercised
 }
 
+TEST(ContactProximity, PointTriangleDistanceMatchesSampling) {
+  Rng rng(7);
+  int inside = 0;
+  for (int trial = 0; trial < 300; ++trial) {
+    auto point = [&] { return Vec2{rng.uniform(-1.0, 1.0), rng.uniform(-1.0, 1.0)}; };
+    const std::array<Vec2, 3> t{point(), point(), point()};
+    const Vec2 p = point();
+    const double exact = std::sqrt(point_triangle_distance2(p, t));
+    const double sampled = sampled_distance(p, p, t);
+    EXPECT_LE(exact, sampled + 1e-12) << "trial " << trial;
+    EXPECT_GE(exact, sampled - 0.08) << "trial " << trial;
+    inside += exact == 0.0;
+  }
+  EXPECT_GT(inside, 10);
+}
+
 TEST(ContactProximity, SimpleCases) {
   const std::array<Vec2, 3> t{Vec2{0, 0}, Vec2{1, 0}, Vec2{0, 1}};
   EXPECT_DOUBLE_EQ(segment_triangle_distance2({0.1, 0.1}, {0.2, 0.2}, t), 0.0);  // inside
@@ -52,6 +68,9 @@ TEST(ContactProximity, SimpleCases) {
   EXPECT_DOUBLE_EQ(segment_triangle_distance2({0, -2}, {1, -2}, t), 4.0);        // parallel below
   EXPECT_NEAR(segment_triangle_distance2({1, 1}, {2, 2}, t), 0.5, 1e-15);        // off the hypotenuse
   EXPECT_DOUBLE_EQ(point_segment_distance2({2, 0}, {0, 0}, {1, 0}), 1.0);
+  EXPECT_DOUBLE_EQ(point_triangle_distance2({0.2, 0.2}, t), 0.0);  // inside
+  EXPECT_DOUBLE_EQ(point_triangle_distance2({0.5, -3}, t), 9.0);   // below the base
+  EXPECT_NEAR(point_triangle_distance2({1, 1}, t), 0.5, 1e-15);    // off the hypotenuse
   EXPECT_TRUE(segments_intersect({0, 0}, {1, 1}, {0, 1}, {1, 0}));
   EXPECT_FALSE(segments_intersect({0, 0}, {1, 0}, {0, 1}, {1, 1}));
 }

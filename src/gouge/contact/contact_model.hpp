@@ -132,7 +132,7 @@ class ContactModel final : public ForceContributor {
   std::uint64_t skin_checks() const { return skin_checks_; }
   std::uint64_t rebuilds() const { return rebuilds_; }
   std::size_t pair_count() const { return pairs_.size(); }
-  // (target, contactor) roles of the pairs that the narrow phase tests: those whose target edge was
+  // (target, contactor) roles of the pairs that the narrow phase tests: those with a target point
   // within the skin of the contactor triangle when the pairs were built.
   std::size_t candidate_count() const { return adjacency_.size(); }
   std::size_t active_point_count() const;

@@ -1,8 +1,9 @@
 // Distances between points, segments and triangles in 2D, for the role filter of the candidate
-// pairs: a target point can only enter a contactor triangle if the segment of its boundary edge
-// came within the skin of the triangle when the pairs were built (every node then moves less than
-// skin/2 before the next build, so the relative motion of a point and any point of the triangle is
-// below the skin). Squared distances, in the units of the coordinates.
+// pairs: a target point can only enter a contactor triangle if it came within the skin of the
+// triangle when the pairs were built (every node then moves at most skin/2 before the next build;
+// the point, a convex combination of its edge's two nodes, and any point of the triangle, one of
+// the triangle's three, move at most skin/2 each, so they close in by at most the skin). Squared
+// distances, in the units of the coordinates.
 #pragma once
 
 #include <algorithm>
@@ -44,6 +45,13 @@ inline bool point_in_triangle(Vec2 p, const std::array<Vec2, 3>& t) {
   const double c0 = cross(t[1] - t[0], p - t[0]), c1 = cross(t[2] - t[1], p - t[1]),
                c2 = cross(t[0] - t[2], p - t[2]);
   return (c0 >= 0 && c1 >= 0 && c2 >= 0) || (c0 <= 0 && c1 <= 0 && c2 <= 0);
+}
+
+// Squared distance from p to the (filled) triangle t: zero inside.
+inline double point_triangle_distance2(Vec2 p, const std::array<Vec2, 3>& t) {
+  if (point_in_triangle(p, t)) return 0.0;
+  return std::min({point_segment_distance2(p, t[0], t[1]), point_segment_distance2(p, t[1], t[2]),
+                   point_segment_distance2(p, t[2], t[0])});
 }
 
 // Squared distance between the segment [a, b] and the (filled) triangle t: zero if they meet.

@@ -363,10 +363,8 @@ void ContactModel::evaluate_checked(const NodeView& view, double dt) {
           __builtin_prefetch(&frames[adjacency_[prefetched].slot]);
         }
         if (adjacency_begin_[t] != adjacency_begin_[t + 1])
-          evaluate_target(t, frames, view, dt, old, old_end, out, history_out, overflows);
+          evaluate_target(t, frames, view, dt, old, old_end, out, work, history_out, overflows);
       }
-      // The early half of each new record's frictional work (velocities of this call).
-      for (const ContactPoint& p : out) work.push_back(tangential_dissipation(p, view, dt));
       if (timed) part_seconds_[k] += std::chrono::duration<double>(clock::now() - start).count();
 #pragma omp ordered
       {
@@ -496,8 +494,8 @@ Index ContactModel::deepest_containing3(const Frame* frames, const double* px, c
 
 void ContactModel::evaluate_target(Index t, const Frame* frames, const NodeView& view, double dt,
                                    const History*& old, const History* old_end,
-                                   std::vector<ContactPoint>& out, std::vector<History>& history_out,
-                                   std::uint64_t& overflows) {
+                                   std::vector<ContactPoint>& out, std::vector<double>& work,
+                                   std::vector<History>& history_out, std::uint64_t& overflows) {
   const double* x = view.x;
   const double* y = view.y;
   const double* vx = view.vx;
@@ -537,6 +535,10 @@ void ContactModel::evaluate_target(Index t, const Frame* frames, const NodeView&
       }
     }
   }
+  // The length each point of edge tributary_edge stands for, A = l_t / n_t (computed when one of
+  // its points is inside).
+  double tributary = 0.0;
+  int tributary_edge = -1;
 
   const double penalty = params_.penalty;
   const double th = thickness_;
@@ -573,9 +575,14 @@ void ContactModel::evaluate_target(Index t, const Frame* frames, const NodeView&
       const Vec2 normal{edge.y / lc, -edge.x / lc};
       const double twice_area = 1.0 / (f.a * f.d - f.b * f.c);
       const double height = twice_area / lc;
-      const auto [a, b] = ct_.edge_nodes[first_edge + static_cast<Index>(p / ppe)];
-      const double ex = x[b] - x[a], ey = y[b] - y[a];
-      const double area = std::sqrt(ex * ex + ey * ey) / ppe;  // A = l_t / n_t
+      const int e = p / ppe;
+      const auto [a, b] = ct_.edge_nodes[first_edge + static_cast<Index>(e)];
+      if (tributary_edge != e) {
+        const double ex = x[b] - x[a], ey = y[b] - y[a];
+        tributary = std::sqrt(ex * ex + ey * ey) / ppe;  // A = l_t / n_t
+        tributary_edge = e;
+      }
+      const double area = tributary;
       const double fn = penalty_normal_force(area, penalty, lmin, th);
 
       // Friction history of (point, contactor body). The friction acts along its reference edge:
@@ -635,6 +642,8 @@ void ContactModel::evaluate_target(Index t, const Frame* frames, const NodeView&
       cp.force = fn * normal + cp.friction;
       cp.energy = penalty_energy(area, penalty, lmin, height, th);
       out.push_back(cp);
+      // The early half of its frictional work (velocities of this call; tangential_dissipation).
+      work.push_back(-0.5 * dt * dot(cp.friction, vt - vc));
     }
   }
 }

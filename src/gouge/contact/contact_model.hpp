@@ -210,7 +210,7 @@ class ContactModel final : public ForceContributor {
   std::uint64_t skin_checks_ = 0;
   // old: the thread's position in history_ (advanced past this target's entries); old_end: its end.
   void evaluate_target(Index t, const Frame* frames, const NodeView& view, double dt, const History*& old,
-                       const History* old_end, std::vector<ContactPoint>& out,
+                       const History* old_end, std::vector<ContactPoint>& out, std::vector<double>& work,
                        std::vector<History>& history_out, std::uint64_t& overflows);
 
   double thickness_;

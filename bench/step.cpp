@@ -20,6 +20,8 @@
 // --fresh to rebuild it) so that later runs start timing at once.
 //
 // Run: build/release/bench/step [--presets=paper,mini] [--steps=N] [--cache=DIR] [--fresh]
+//      [--set=KEY=VALUE ...] (configuration overrides after the shortened protocol's, e.g.
+//      --set=contact.skin=1.5e-5; a state prepared with overrides is not written to the cache)
 //      plus Google Benchmark flags (--benchmark_repetitions=3 ...).
 #include <benchmark/benchmark.h>
 #include <omp.h>
@@ -89,12 +91,14 @@ struct Prepared {
   std::size_t elements() const { return c->model.cst.size() + c->model.composite.size(); }
 };
 
-std::unique_ptr<Prepared> prepare(const std::string& preset, const fs::path& cache_dir, bool fresh) {
+std::unique_ptr<Prepared> prepare(const std::string& preset, const fs::path& cache_dir, bool fresh,
+                                  const std::vector<std::string>& overrides) {
   auto p = std::make_unique<Prepared>();
   p->preset = preset;
   const auto t0 = clock_type::now();
   Config config = Config::from_file(std::string(GOUGE_SOURCE_DIR) + "/examples/" + preset + ".toml");
   for (const std::string& s : fast_protocol) config.apply_override(s);
+  for (const std::string& s : overrides) config.apply_override(s);
   p->c = build_case(config);
   Case& c = *p->c;
   p->state = State::at_rest(c.model);
@@ -120,13 +124,15 @@ std::unique_ptr<Prepared> prepare(const std::string& preset, const fs::path& cac
       if (c.phase(p->state) == "shear") ++shear_steps;
       ++p->prepare_steps;
     }
-    fs::create_directories(cache_dir);
-    Checkpoint cp;
-    cp.state = p->state;
-    p->stepper->save(cp.stepper);
-    c.save(cp.case_state);
-    cp.model_hash = hash;
-    write_checkpoint(cache.string(), cp);
+    if (overrides.empty()) {
+      fs::create_directories(cache_dir);
+      Checkpoint cp;
+      cp.state = p->state;
+      p->stepper->save(cp.stepper);
+      c.save(cp.case_state);
+      cp.model_hash = hash;
+      write_checkpoint(cache.string(), cp);
+    }
   }
   for (ForceContributor* f : p->stepper->contributors()) {
     if (auto* cm = dynamic_cast<ContactModel*>(f)) p->contact = cm;
@@ -313,6 +319,7 @@ int main(int argc, char** argv) {
   fs::path cache = fs::path(argv[0]).parent_path() / "step_cache";
   bool fresh = false;
   std::uint64_t paper_steps = 200, mini_steps = 1000, steps_override = 0;
+  std::vector<std::string> overrides;
   std::vector<char*> rest = {argv[0]};
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
@@ -326,6 +333,8 @@ int main(int argc, char** argv) {
       }
     } else if (a.rfind("--cache=", 0) == 0) {
       cache = a.substr(8);
+    } else if (a.rfind("--set=", 0) == 0) {
+      overrides.push_back(a.substr(6));
     } else if (a == "--fresh") {
       fresh = true;
     } else if (a.rfind("--steps=", 0) == 0) {
@@ -339,7 +348,7 @@ int main(int argc, char** argv) {
     std::printf("preparing %s ...\n", preset.c_str());
     std::fflush(stdout);
     omp_set_num_threads(1);  // the machine may be shared: one thread cannot be held up by another's
-    prepared[preset] = prepare(preset, cache, fresh);
+    prepared[preset] = prepare(preset, cache, fresh, overrides);
   }
   for (const std::string& preset : presets) {
     Prepared* p = prepared[preset].get();

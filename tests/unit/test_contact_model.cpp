@@ -356,12 +356,14 @@ TEST(ContactModel, ResultsDoNotDependOnHowTheTargetsAreSplitAmongTheThreads) {
   }
 }
 
-// The role filter keeps every role that can give a contact before the next build: with every node
-// moved by just under skin/2 from where the pairs were built (no rebuild), neighbouring grains
-// moving in opposite directions so that they close in by almost the whole skin, the contacts found
-// are those of a model with a skin of a whole grain diameter (nearly every neighbouring triangle a
-// candidate) built at the moved positions: the same points in the same contactors with the same
-// normal forces, bit for bit.
+// The role filter keeps every role that can give a contact before the next build, and the
+// candidates skipped for their gap (farther than the two bodies' largest moves since the build)
+// give none either: with the grains moved from where the pairs were built by up to just under
+// skin/2, neighbouring grains moving in opposite directions so that they close in by the sum of
+// their moves, or one grain by 0.8 skin and the others by less than 0.2 skin (no rebuild in
+// either case), the contacts found are those of a model with a skin of a whole grain diameter
+// (nearly every neighbouring triangle a candidate) built at the moved positions: the same points
+// in the same contactors with the same normal forces, bit for bit.
 TEST(ContactModel, RoleFilterKeepsEveryContactUntilTheNextBuild) {
   Collision c;
   {
@@ -374,20 +376,31 @@ TEST(ContactModel, RoleFilterKeepsEveryContactUntilTheNextBuild) {
   wide.skin = 1.6e-3;
   Rng rng(11);
   std::size_t compared = 0;
-  for (int trial = 0; trial < 6; ++trial) {
+  for (int trial = 0; trial < 15; ++trial) {
     Arrays a(c.model.mesh);
     a.x = c.state.x;
     a.y = c.state.y;
     ContactModel filtered(c.model.mesh, c.model.thickness, c.params);
-    filtered.evaluate(a.view(), 2e-8);  // built here
-    const double reach = 0.5 * filtered.skin() * (1.0 - 1e-9);
-    // Grains of the 7 x 7 block in a checkerboard, the two colours moving in opposite directions.
+    filtered.evaluate(a.view(), 2e-8);                // built here
+    const double fraction[] = {0.499999, 0.2, 0.05};  // of the skin
+    const double reach = fraction[trial % 3] * filtered.skin();
+    // Grains of the 7 x 7 block in a checkerboard, the two colours moving in opposite directions
+    // by `reach`; in the second half of the trials each grain by its own fraction of it, some not
+    // at all (the gap test then takes each body's own move).
     const double angle = rng.uniform(0.0, 2.0 * std::numbers::pi);
+    std::vector<double> scale(c.model.mesh.bodies.size(), 1.0);
+    if (trial >= 6) {
+      for (double& f : scale) f = rng.uniform(0.0, 1.0) < 0.3 ? 0.0 : rng.uniform(0.0, 1.0);
+    }
+    if (trial >= 12) {  // the centre grain (3, 3) by 0.8 skin, the others by up to 0.199 skin
+      for (double& f : scale) f = rng.uniform(0.0, 0.199) * filtered.skin() / reach;
+      scale[24] = 0.8 * filtered.skin() / reach;
+    }
     for (std::size_t v = 0; v < a.x.size(); ++v) {
       const Index body = c.model.mesh.node_body[v];
       const double sign = (body / 7 + body % 7) % 2 ? 1.0 : -1.0;
-      a.x[v] += sign * reach * std::cos(angle);
-      a.y[v] += sign * reach * std::sin(angle);
+      a.x[v] += sign * scale[body] * reach * std::cos(angle);
+      a.y[v] += sign * scale[body] * reach * std::sin(angle);
     }
     a.zero_forces();
     filtered.evaluate(a.view(), 2e-8);
@@ -407,7 +420,7 @@ TEST(ContactModel, RoleFilterKeepsEveryContactUntilTheNextBuild) {
     compared += got.size();
   }
   EXPECT_GT(compared, 600u);
-  std::printf("%zu contact points compared in 6 perturbed packings\n", compared);
+  std::printf("%zu contact points compared in 15 perturbed packings\n", compared);
 }
 
 TEST(ContactModel, SetPartSharesRejectsNonPositiveShares) {
@@ -437,7 +450,9 @@ TEST(ContactModel, RestoreRejectsAHistoryOfAnotherModel) {
   EXPECT_THROW(different.restore(blob), Error);
 }
 
-TEST(ContactModel, SkinRebuildsOnlyAfterHalfTheSkin) {
+// The pairs are rebuilt when the largest move of one body's nodes plus the largest of the other
+// body's exceeds the skin (each body's largest node move, not all of them).
+TEST(ContactModel, SkinRebuildsOnlyWhenTwoBodiesMovedTheSkin) {
   const Mesh mesh = hand_pair();
   ContactParams p;
   p.skin = 0.2;
@@ -446,10 +461,14 @@ TEST(ContactModel, SkinRebuildsOnlyAfterHalfTheSkin) {
   Arrays a(mesh);
   contact.evaluate(a.view(), 1e-3);
   EXPECT_EQ(contact.rebuilds(), 1u);
-  a.x[0] += 0.099;
+  a.x[0] += 0.15;  // body A, node 0: more than skin/2, but B has not moved
+  a.x[1] += 0.05;
   contact.evaluate(a.view(), 1e-3);
   EXPECT_EQ(contact.rebuilds(), 1u);
-  a.x[0] += 0.002;
+  a.y[3] -= 0.049;  // body B, node 3: 0.15 + 0.049 < 0.2
+  contact.evaluate(a.view(), 1e-3);
+  EXPECT_EQ(contact.rebuilds(), 1u);
+  a.y[4] -= 0.051;  // body B, node 4: 0.15 + 0.051 > 0.2
   contact.evaluate(a.view(), 1e-3);
   EXPECT_EQ(contact.rebuilds(), 2u);
   // The automatic skin: 0.1 x the mean boundary-edge length.

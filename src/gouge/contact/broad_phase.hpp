@@ -2,9 +2,10 @@
 //
 // Each contact triangle is bounded by the circle about its centroid through its farthest vertex.
 // A pair (i, j) is a candidate when the triangles belong to different bodies, share no node, and
-// |c_i - c_j| < r_i + r_j + margin. With margin = the Verlet skin, the list stays complete until a
-// node has moved more than margin/2 from where it was at the build: every vertex then lies within
-// r + margin/2 of the old centre, so two triangles that were farther apart cannot overlap.
+// |c_i - c_j| < r_i + r_j + margin. With margin = the Verlet skin, the list stays complete while the
+// nodes of any two bodies have moved by at most m_a + m_b <= margin from where they were at the
+// build: every vertex of a triangle of body a then lies within r + m_a of its old centre, so two
+// triangles that were farther apart cannot overlap (every node within margin/2 is a special case).
 //
 // Search: a cell sort with no linked lists. Triangles are split into size classes (class 0: radius
 // up to 2 x the median radius; class k: up to 2^(k+1) x the median), so that a few large triangles

@@ -42,6 +42,17 @@ ContactModel::ContactModel(const Mesh& mesh, double thickness, const ContactPara
   point_count_ = static_cast<std::size_t>(ct_.boundary_edge_count()) * params_.points_per_edge;
   contact_slot_.assign(mesh.node_count(), 0);
   for (Index k = 0; k < ct_.contact_nodes.size(); ++k) contact_slot_[ct_.contact_nodes[k]] = k;
+  // The contact nodes ascend, and each body's nodes are contiguous: each body's contact nodes are
+  // one range of slots.
+  body_slot_begin_.assign(mesh.bodies.size() + 1, 0);
+  for (Index v : ct_.contact_nodes) ++body_slot_begin_[mesh.node_body[v] + 1];
+  for (std::size_t b = 0; b < mesh.bodies.size(); ++b) body_slot_begin_[b + 1] += body_slot_begin_[b];
+  for (Index k = 0; k < ct_.contact_nodes.size(); ++k) {
+    const Index b = mesh.node_body[ct_.contact_nodes[k]];
+    if (k < body_slot_begin_[b] || k >= body_slot_begin_[b + 1])
+      fail("contact: the nodes of body {} are not contiguous", b);
+  }
+  body_moved_.assign(mesh.bodies.size(), 0.0);
   for (int k = 0; k < params_.points_per_edge; ++k)
     point_s_[k] = target_point_parameter(k, params_.points_per_edge);
 }
@@ -59,33 +70,64 @@ std::size_t ContactModel::active_point_count() const {
   return n;
 }
 
-double ContactModel::worst_move2(const double* x, const double* y) const {
+void ContactModel::worst_move2(const double* x, const double* y) {
   const Index n = static_cast<Index>(ct_.contact_nodes.size());
+  const Index bodies = static_cast<Index>(body_moved_.size());
   const Index* nodes = ct_.contact_nodes.data();
+  const Index* first = body_slot_begin_.data();
   const double* xb = x_build_.data();
   const double* yb = y_build_.data();
-  double worst = 0.0;
-#pragma omp parallel for schedule(static) reduction(max : worst) if (n > parallel_threshold)
-  for (Index k = 0; k < n; ++k) {
-    const double dx = x[nodes[k]] - xb[k], dy = y[nodes[k]] - yb[k];
-    worst = std::max(worst, dx * dx + dy * dy);
+  double* moved = body_moved_.data();
+  // Body by body (dynamic: a plate has thousands of contact nodes, a grain a dozen).
+#pragma omp parallel for schedule(dynamic, 16) if (n > parallel_threshold)
+  for (Index b = 0; b < bodies; ++b) {
+    double w = 0.0;
+    for (Index k = first[b]; k < first[b + 1]; ++k) {
+      const double dx = x[nodes[k]] - xb[k], dy = y[nodes[k]] - yb[k];
+      w = std::max(w, dx * dx + dy * dy);
+    }
+    moved[b] = std::sqrt(w);
   }
-  return worst;
 }
 
 void ContactModel::check_skin(const double* x, const double* y, bool use_bound) {
-  const double half = 0.5 * skin_;
+  // The pairs stay complete while no two bodies' contact nodes have closed in by more than the
+  // skin: while the largest move of one body's nodes since the build plus the largest of any other
+  // body's stays within it (broad_phase.hpp, proximity.hpp). One body moving fast (a ringing plate
+  // edge) then does not force rebuilds while the others stay still.
+  // The bound: every node has moved at most body_moved_ + (moved_ - moved_at_check_), so the two
+  // largest moves are at most first_at_check_ + second_at_check_ + 2 (moved_ - moved_at_check_).
   // Skipped only with a margin far above the rounding of the positions' updates since the last
   // check (about 1e-17 m per step), so that the bound cannot mask a move the check would see.
-  if (built_ && use_bound && moved_ <= half * (1.0 - 1e-6)) return;
+  // Also read when the bound has grown by more than skin/8 since the last reading, so that the
+  // bodies' moves stay close to the truth for the gap test of the narrow phase.
+  const double growth = moved_ - moved_at_check_;
+  if (built_ && use_bound && first_at_check_ + second_at_check_ + 2.0 * growth <= skin_ * (1.0 - 1e-6) &&
+      growth <= 0.125 * skin_)
+    return;
   ++skin_checks_;
-  const double worst = built_ ? worst_move2(x, y) : INFINITY;
-  if (!(worst <= half * half)) {  // also rebuilds (and then fails) on non-finite positions
-    rebuild(x, y);
-    moved_ = 0.0;
-  } else {
-    moved_ = std::sqrt(worst);
+  double first = INFINITY, second = INFINITY;
+  if (built_) {
+    worst_move2(x, y);
+    // The two largest moves of different bodies (NaN positions compare false: a rebuild, which fails).
+    first = second = 0.0;
+    for (double m : body_moved_) {
+      if (!(m <= first)) {
+        second = first;
+        first = m;
+      } else if (!(m <= second)) {
+        second = m;
+      }
+    }
   }
+  if (!(first + second <= skin_)) {
+    rebuild(x, y);
+    first = second = 0.0;
+    std::fill(body_moved_.begin(), body_moved_.end(), 0.0);
+  }
+  moved_ = moved_at_check_ = first;
+  first_at_check_ = first;
+  second_at_check_ = second;
 }
 
 void ContactModel::rebuild(const double* x, const double* y) {
@@ -102,7 +144,7 @@ void ContactModel::rebuild(const double* x, const double* y) {
   ++rebuilds_;
 }
 
-bool ContactModel::role_possible(Index target, Index contactor) const {
+float ContactModel::role_gap(Index target, Index contactor) const {
   // Positions at the last build (x_build_, y_build_ by contact-node slot).
   auto at = [&](Index node) {
     const Index k = contact_slot_[node];
@@ -115,6 +157,7 @@ bool ContactModel::role_possible(Index target, Index contactor) const {
   const double y0 = std::min({tri[0].y, tri[1].y, tri[2].y}) - skin_,
                y1 = std::max({tri[0].y, tri[1].y, tri[2].y}) + skin_;
   const double reach = skin_ * skin_;
+  double nearest = INFINITY;  // smallest squared distance of a target point within the skin
   for (Index e = ct_.edge_begin[target]; e < ct_.edge_begin[target + 1]; ++e) {
     const Vec2 a = at(ct_.edge_nodes[e][0]), b = at(ct_.edge_nodes[e][1]);
     // Quick rejection by the bounding box of the triangle grown by the skin.
@@ -127,10 +170,16 @@ bool ContactModel::role_possible(Index target, Index contactor) const {
       const double s = point_s_[static_cast<std::size_t>(k)];
       const Vec2 p{(1.0 - s) * a.x + s * b.x, (1.0 - s) * a.y + s * b.y};
       if (p.x < x0 || p.x > x1 || p.y < y0 || p.y > y1) continue;
-      if (point_triangle_distance2(p, tri) < reach) return true;
+      const double d2 = point_triangle_distance2(p, tri);
+      if (d2 < reach) nearest = std::min(nearest, d2);
     }
   }
-  return false;
+  if (!(nearest < reach)) return -1.0f;
+  // Rounded down, so that the gap never exceeds the distance.
+  const double gap = std::sqrt(nearest);
+  float g = static_cast<float>(gap);
+  if (static_cast<double>(g) > gap) g = std::nextafter(g, 0.0f);
+  return g;
 }
 
 void ContactModel::build_adjacency() {
@@ -140,11 +189,14 @@ void ContactModel::build_adjacency() {
   const Index n = ct_.size();
   const std::size_t m = pairs_.size();
   roles_.resize(m);
+  role_gaps_.resize(2 * m);
 #pragma omp parallel for schedule(static) if (m > parallel_threshold)
   for (std::size_t k = 0; k < m; ++k) {
     const CandidatePair& p = pairs_[k];
-    roles_[k] = static_cast<std::uint8_t>((role_possible(p.first, p.second) ? 1 : 0) |
-                                          (role_possible(p.second, p.first) ? 2 : 0));
+    const float forward = role_gap(p.first, p.second), backward = role_gap(p.second, p.first);
+    role_gaps_[2 * k] = forward;
+    role_gaps_[2 * k + 1] = backward;
+    roles_[k] = static_cast<std::uint8_t>((forward >= 0.0f ? 1 : 0) | (backward >= 0.0f ? 2 : 0));
   }
   adjacency_begin_.assign(n + 1, 0);
   for (std::size_t k = 0; k < m; ++k) {
@@ -156,15 +208,18 @@ void ContactModel::build_adjacency() {
   std::vector<Index> fill(adjacency_begin_.begin(), adjacency_begin_.end() - 1);
   for (std::size_t k = 0; k < m; ++k) {
     const CandidatePair& p = pairs_[k];
-    if (roles_[k] & 1) adjacency_[fill[p.first]++] = {p.second, ct_.body[p.second], 0};
-    if (roles_[k] & 2) adjacency_[fill[p.second]++] = {p.first, ct_.body[p.first], 0};
+    if (roles_[k] & 1) adjacency_[fill[p.first]++] = {p.second, ct_.body[p.second], 0, role_gaps_[2 * k]};
+    if (roles_[k] & 2) adjacency_[fill[p.second]++] = {p.first, ct_.body[p.first], 0, role_gaps_[2 * k + 1]};
   }
+  target_gap_.assign(n, INFINITY);
 #pragma omp parallel for schedule(dynamic, 256) if (n > parallel_threshold)
   for (Index i = 0; i < n; ++i) {
     std::sort(adjacency_.begin() + adjacency_begin_[i], adjacency_.begin() + adjacency_begin_[i + 1],
               [](const Candidate& u, const Candidate& v) {
                 return u.body != v.body ? u.body < v.body : u.triangle < v.triangle;
               });
+    for (Index h = adjacency_begin_[i]; h < adjacency_begin_[i + 1]; ++h)
+      target_gap_[i] = std::min(target_gap_[i], adjacency_[h].gap);
   }
   parts_ = 0;  // the parts and their frame slots follow the new candidates (prepare_parts)
 }
@@ -222,13 +277,16 @@ void ContactModel::prepare_parts(int parts) {
   part_steps_ = 0;
   part_contactors_.resize(static_cast<std::size_t>(parts));
   part_frames_.resize(static_cast<std::size_t>(parts));
+  part_contactor_gap_.resize(static_cast<std::size_t>(parts));
   // Each part's distinct contactors, in the order its candidates first name them (the order its
   // narrow phase reads them), and each candidate's slot in that list.
   std::vector<Index> slot_of(n, 0);
   std::vector<int> seen_in(n, -1);
   for (int k = 0; k < parts; ++k) {
     std::vector<Index>& list = part_contactors_[static_cast<std::size_t>(k)];
+    std::vector<float>& gap = part_contactor_gap_[static_cast<std::size_t>(k)];
     list.clear();
+    gap.clear();
     const Index h0 = adjacency_begin_[part_begin_[static_cast<std::size_t>(k)]];
     const Index h1 = adjacency_begin_[part_begin_[static_cast<std::size_t>(k) + 1]];
     for (Index h = h0; h < h1; ++h) {
@@ -237,8 +295,10 @@ void ContactModel::prepare_parts(int parts) {
         seen_in[c] = k;
         slot_of[c] = static_cast<Index>(list.size());
         list.push_back(c);
+        gap.push_back(INFINITY);
       }
       adjacency_[h].slot = slot_of[c];
+      gap[slot_of[c]] = std::min(gap[slot_of[c]], adjacency_[h].gap);
     }
     part_frames_[static_cast<std::size_t>(k)].resize(list.size());
   }
@@ -308,6 +368,11 @@ void ContactModel::evaluate_checked(const NodeView& view, double dt) {
   late_work_.resize(np);
   std::uint64_t overflows = 0;
   const Index ppe = static_cast<Index>(params_.points_per_edge);
+  // The gap test (Candidate::gap): every contact node of body b has moved at most
+  // B(b) = body_moved_[b] + extra since the build, and no node more than bmax.
+  const double extra = moved_ - moved_at_check_ + 1e-9 * skin_;  // margin far above the rounding
+  const double bmax = moved_at_check_ + extra;
+  const double* body_moved = body_moved_.data();
   double* fx = view.fx;
   double* fy = view.fy;
   double potential = 0.0;
@@ -335,9 +400,12 @@ void ContactModel::evaluate_checked(const NodeView& view, double dt) {
       work.clear();
       // Frames of this configuration for this part's contactors.
       const std::vector<Index>& contactors = part_contactors_[k];
+      const float* contactor_gap = part_contactor_gap_[k].data();
       Frame* frames = part_frames_[k].data();
       for (std::size_t q = 0; q < contactors.size(); ++q) {
         const Index i = contactors[q];
+        if (contactor_gap[q] > body_moved[ct_.body[i]] + extra + bmax)
+          continue;  // every candidate naming it is skipped
         const Tri3& t = ct_.nodes[i];
         const double x0 = x[t[0]], y0 = y[t[0]];
         const double g11 = x[t[1]] - x0, g12 = x[t[2]] - x0;
@@ -362,8 +430,11 @@ void ContactModel::evaluate_checked(const NodeView& view, double dt) {
         for (; prefetched < goal; ++prefetched) {
           __builtin_prefetch(&frames[adjacency_[prefetched].slot]);
         }
-        if (adjacency_begin_[t] != adjacency_begin_[t + 1])
-          evaluate_target(t, frames, view, dt, old, old_end, out, work, history_out, overflows);
+        // Targets without candidates, or whose candidates are all too far to touch (their
+        // history entries, if any, are dropped: the next target's call steps past them).
+        if (adjacency_begin_[t] != adjacency_begin_[t + 1] &&
+            !(target_gap_[t] > body_moved[ct_.body[t]] + extra + bmax))
+          evaluate_target(t, frames, view, dt, extra, old, old_end, out, work, history_out, overflows);
       }
       if (timed) part_seconds_[k] += std::chrono::duration<double>(clock::now() - start).count();
 #pragma omp ordered
@@ -426,7 +497,8 @@ double ContactModel::tangential_dissipation(const ContactPoint& p, const NodeVie
 }
 
 Index ContactModel::deepest_containing(const Frame* frames, const double* px, const double* py, int npoints,
-                                       Index begin, Index end, double* best, Index* best_c, bool& any) const {
+                                       Index begin, Index end, double limit, double* best, Index* best_c,
+                                       bool& any) const {
   double b[max_points_per_triangle];
   Index bc[max_points_per_triangle];
   for (int p = 0; p < npoints; ++p) {
@@ -436,6 +508,7 @@ Index ContactModel::deepest_containing(const Frame* frames, const double* px, co
   const Index body = adjacency_[begin].body;
   Index h = begin;
   for (; h < end && adjacency_[h].body == body; ++h) {
+    if (adjacency_[h].gap > limit) continue;  // too far to touch (its frame may be stale)
     const Index c = adjacency_[h].slot;
     const Frame f = frames[c];
     for (int p = 0; p < npoints; ++p) {
@@ -459,7 +532,8 @@ Index ContactModel::deepest_containing(const Frame* frames, const double* px, co
 }
 
 Index ContactModel::deepest_containing3(const Frame* frames, const double* px, const double* py, Index begin,
-                                        Index end, double* best, Index* best_c, bool& any) const {
+                                        Index end, double limit, double* best, Index* best_c,
+                                        bool& any) const {
   // The three points in the lanes of one 4-wide vector (GCC/Clang vector extension; AVX2 with
   // -march=x86-64-v3); lane 3 repeats point 0 and is ignored.
   using v4d = double __attribute__((vector_size(32)));
@@ -470,6 +544,7 @@ Index ContactModel::deepest_containing3(const Frame* frames, const double* px, c
   const Index body = adjacency_[begin].body;
   Index h = begin;
   for (; h < end && adjacency_[h].body == body; ++h) {
+    if (adjacency_[h].gap > limit) continue;  // too far to touch (its frame may be stale)
     const Index c = adjacency_[h].slot;
     const Frame f = frames[c];
     const v4d dx = lx - f.x0, dy = ly - f.y0;
@@ -493,7 +568,7 @@ Index ContactModel::deepest_containing3(const Frame* frames, const double* px, c
 }
 
 void ContactModel::evaluate_target(Index t, const Frame* frames, const NodeView& view, double dt,
-                                   const History*& old, const History* old_end,
+                                   double extra, const History*& old, const History* old_end,
                                    std::vector<ContactPoint>& out, std::vector<double>& work,
                                    std::vector<History>& history_out, std::uint64_t& overflows) {
   const double* x = view.x;
@@ -543,6 +618,8 @@ void ContactModel::evaluate_target(Index t, const Frame* frames, const NodeView&
   const double penalty = params_.penalty;
   const double th = thickness_;
   const BodyKind target_kind = static_cast<BodyKind>(body_kind_[ct_.body[t]]);
+  // Candidates of contactor body b farther than B(target body) + B(b) are skipped (gap test).
+  const double limit = body_moved_[ct_.body[t]] + 2.0 * extra;
   double best[max_points_per_triangle];
   Index best_c[max_points_per_triangle];
 
@@ -551,8 +628,10 @@ void ContactModel::evaluate_target(Index t, const Frame* frames, const NodeView&
     const Index body = adjacency_[g].body;
     bool any = false;
     // The common case (one boundary edge with 3 points), vectorised.
-    const Index h = npoints == 3 ? deepest_containing3(frames, px, py, g, adj_end, best, best_c, any)
-                                 : deepest_containing(frames, px, py, npoints, g, adj_end, best, best_c, any);
+    const Index h = npoints == 3 ? deepest_containing3(frames, px, py, g, adj_end, limit + body_moved_[body],
+                                                       best, best_c, any)
+                                 : deepest_containing(frames, px, py, npoints, g, adj_end,
+                                                      limit + body_moved_[body], best, best_c, any);
     g = h;
     if (!any) continue;
 

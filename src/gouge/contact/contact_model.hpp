@@ -8,8 +8,10 @@
 //   stepper.add_contributor(contact);          // the stepper calls add_forces once per step
 //
 // One evaluation (add_forces):
-//  1. Skin check: if a node of a contact triangle has moved more than skin/2 since the pairs were
-//     built (or none were built yet), the candidate pairs are rebuilt (broad_phase.hpp).
+//  1. Skin check: if the largest move of one body's contact nodes since the pairs were built plus
+//     the largest of any other body's exceeds the skin (or no pairs were built yet), the candidate
+//     pairs are rebuilt (broad_phase.hpp). Candidates whose build distance exceeds the two bodies'
+//     moves since then are skipped in step 2 (Candidate::gap).
 //  2. Every contact triangle T is a target: points_per_edge points on each of its boundary edges,
 //     tested against every candidate triangle C paired with T, so that each pair is evaluated in
 //     both roles exactly once. Per point and contactor body the deepest containing triangle (all
@@ -97,9 +99,9 @@ class ContactModel final : public ForceContributor {
 
   // ForceContributor: one evaluation at positions view.x/y and velocities view.vx/vy (v^{n-1/2}),
   // adding the contact forces to view.fx/fy and advancing the friction history by dt.
-  // Through the Stepper the skin check of step 1 below reads the contact nodes only when a bound on
-  // their moves since the last check could exceed skin/2 (after_update); the rebuilds happen at
-  // exactly the same steps as with a check at every step.
+  // Through the Stepper the skin check of step 1 above reads the contact nodes only when a bound on
+  // their moves since the last check could exceed its threshold, or has grown by skin/8 since
+  // (after_update); the rebuilds happen at exactly the same steps as with a check at every step.
   void add_forces(const State& state, const NodeView& view, double dt) override;
   // Adds max_move to the bound on the contact nodes' moves since the pairs were built, if this
   // follows the add_forces call of the step just taken (state.step one more) on the same arrays.
@@ -172,10 +174,14 @@ class ContactModel final : public ForceContributor {
     Index triangle;
   };
   // slot: the contactor's frame in the list of the part that holds this candidate's target.
+  // gap: the smallest distance of a target point from the contactor triangle at the build (m,
+  // rounded down). The points cannot be inside the triangle while the gap exceeds the sum of the
+  // two bodies' largest node moves since the build: such candidates are skipped (body_moved_).
   struct Candidate {
     Index triangle;
     Index body;
     Index slot;
+    float gap;
   };
   struct History {
     Index point = 0;  // target point: points_per_edge * (boundary edge) + k
@@ -195,8 +201,8 @@ class ContactModel final : public ForceContributor {
   }
   static double tangential_dissipation(const ContactPoint& p, const NodeView& view, double dt);
   void rebuild(const double* x, const double* y);
-  // The largest squared move of a contact node since the last build (m^2).
-  double worst_move2(const double* x, const double* y) const;
+  // Sets body_moved_: each body's largest contact-node move since the last build (m).
+  void worst_move2(const double* x, const double* y);
   // The skin check and any rebuild; use_bound: the bound moved_ may stand in for reading the nodes.
   void check_skin(const double* x, const double* y, bool use_bound);
   // add_forces and evaluate after their skin checks.
@@ -209,9 +215,11 @@ class ContactModel final : public ForceContributor {
   const double* bound_x_ = nullptr;
   std::uint64_t skin_checks_ = 0;
   // old: the thread's position in history_ (advanced past this target's entries); old_end: its end.
-  void evaluate_target(Index t, const Frame* frames, const NodeView& view, double dt, const History*& old,
-                       const History* old_end, std::vector<ContactPoint>& out, std::vector<double>& work,
-                       std::vector<History>& history_out, std::uint64_t& overflows);
+  // extra: the growth of the bound on the moves since the last reading of the nodes, plus a margin.
+  void evaluate_target(Index t, const Frame* frames, const NodeView& view, double dt, double extra,
+                       const History*& old, const History* old_end, std::vector<ContactPoint>& out,
+                       std::vector<double>& work, std::vector<History>& history_out,
+                       std::uint64_t& overflows);
 
   double thickness_;
   ContactParams params_;
@@ -219,9 +227,18 @@ class ContactModel final : public ForceContributor {
   ContactTriangles ct_;
   BroadPhase broad_;
   std::vector<CandidatePair> pairs_;
-  std::vector<std::uint8_t> roles_;   // per pair: bit 0 first -> second possible, bit 1 the reverse
-  std::vector<Index> contact_slot_;   // per node: its index in ct_.contact_nodes
-  std::array<double, 16> point_s_{};  // s_k of the target points
+  std::vector<std::uint8_t> roles_;  // per pair: bit 0 first -> second possible, bit 1 the reverse
+  std::vector<float> role_gaps_;     // per pair: the gaps of the two roles (negative: not possible)
+  std::vector<float> target_gap_;    // per target: the smallest gap of its candidates
+  // Per body: its contact nodes' largest move since the build at the last reading of the nodes
+  // (m); moved_at_check_: moved_ then. Every node of body b has moved at most
+  // body_moved_[b] + moved_ - moved_at_check_ since the build.
+  std::vector<Index> body_slot_begin_;  // the contact-node slots of body b: [begin[b], begin[b + 1])
+  std::vector<double> body_moved_;
+  double moved_at_check_ = 0.0;
+  double first_at_check_ = 0.0, second_at_check_ = 0.0;  // the two largest of body_moved_ then
+  std::vector<Index> contact_slot_;                      // per node: its index in ct_.contact_nodes
+  std::array<double, 16> point_s_{};                     // s_k of the target points
   std::vector<Index> adjacency_begin_;
   // First target of part k of `parts` contiguous ranges with equal numbers of candidates.
   Index candidate_split(int k, int parts) const;  // by part_share_ when it has `parts` entries
@@ -244,11 +261,12 @@ class ContactModel final : public ForceContributor {
   std::vector<Index> part_begin_;
   std::vector<PerThread<Index>> part_contactors_;
   std::vector<PerThread<Frame>> part_frames_;
-  std::vector<double> part_share_;       // fraction of the candidates for each part, sum 1
-  std::vector<double> part_seconds_;     // narrow-phase time of each part since prepare_parts
-  std::vector<double> part_candidates_;  // candidates of each part at prepare_parts
-  std::uint64_t part_steps_ = 0;         // evaluations since prepare_parts
-  bool fixed_shares_ = false;            // set_part_shares
+  std::vector<PerThread<float>> part_contactor_gap_;  // per part and contactor: its smallest gap
+  std::vector<double> part_share_;                    // fraction of the candidates for each part, sum 1
+  std::vector<double> part_seconds_;                  // narrow-phase time of each part since prepare_parts
+  std::vector<double> part_candidates_;               // candidates of each part at prepare_parts
+  std::uint64_t part_steps_ = 0;                      // evaluations since prepare_parts
+  bool fixed_shares_ = false;                         // set_part_shares
   void prepare_parts(int parts);
   void update_part_shares();
   std::vector<std::uint8_t> body_kind_;  // per body
@@ -277,12 +295,14 @@ class ContactModel final : public ForceContributor {
   // none); `any` is set if a point is inside. Returns the end of that body's candidates (at most
   // end). deepest_containing3: the same
   // for the common case of 3 points, vectorised.
-  // best_c: the slot of the contactor's frame in `frames` (the part's list).
+  // best_c: the slot of the contactor's frame in `frames` (the part's list). Candidates whose gap
+  // exceeds `limit` are skipped.
   Index deepest_containing(const Frame* frames, const double* px, const double* py, int npoints, Index begin,
-                           Index end, double* best, Index* best_c, bool& any) const;
+                           Index end, double limit, double* best, Index* best_c, bool& any) const;
   Index deepest_containing3(const Frame* frames, const double* px, const double* py, Index begin, Index end,
-                            double* best, Index* best_c, bool& any) const;
-  bool role_possible(Index target, Index contactor) const;
+                            double limit, double* best, Index* best_c, bool& any) const;
+  // The gap of the role (see Candidate), or -1 if no target point came within the skin.
+  float role_gap(Index target, Index contactor) const;
 };
 
 }  // namespace gouge

@@ -26,7 +26,8 @@ struct ContactParams {
   // Range: 1 to 16.
   int points_per_edge = 3;
   // Verlet skin (m): candidate pairs are the contact triangles whose bounding circles are closer
-  // than `skin`; they are rebuilt when a node has moved more than skin/2 since the last build.
+  // than `skin`; they are rebuilt when the largest node move of one body since the last build plus
+  // the largest of any other body's exceeds `skin` (both at most skin/2 in the worst case).
   // 0 selects 0.1 x the mean length of the boundary edges. Range: >= 0.
   double skin = 0.0;
   // Coulomb friction coefficient mu for every pair of body kinds, indexed by BodyKind; symmetric.

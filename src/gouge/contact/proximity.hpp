@@ -1,9 +1,9 @@
 // Distances between points, segments and triangles in 2D, for the role filter of the candidate
 // pairs: a target point can only enter a contactor triangle if it came within the skin of the
-// triangle when the pairs were built (every node then moves at most skin/2 before the next build;
-// the point, a convex combination of its edge's two nodes, and any point of the triangle, one of
-// the triangle's three, move at most skin/2 each, so they close in by at most the skin). Squared
-// distances, in the units of the coordinates.
+// triangle when the pairs were built (before the next build the nodes of the two bodies move by at
+// most m_a + m_b <= skin; the point, a convex combination of its edge's two nodes, and any point of
+// the triangle, one of the triangle's three, move at most m_a and m_b, so they close in by at most
+// the skin). Squared distances, in the units of the coordinates.
 #pragma once
 
 #include <algorithm>

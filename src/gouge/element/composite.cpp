@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstring>
 
+#include "gouge/core/ordered_sum.hpp"
 #include "gouge/element/colouring.hpp"
 #include "gouge/element/cst.hpp"
 #include "gouge/material/constitutive.hpp"
@@ -364,8 +365,7 @@ double composite_strain_energy(const CompositeSet& s, std::span<const LawConstan
   const NodeView v{x, y, nullptr, nullptr, nullptr, nullptr};
   for (const ElementBatch& batch : s.batches) {
     const LawConstants& c = laws[batch.law];
-#pragma omp parallel for schedule(static) reduction(+ : energy)
-    for (unsigned i = batch.begin; i < batch.end; ++i) {
+    energy += ordered_sum(batch.begin, batch.end, [&](unsigned i) {
       Vec2 p[6], u[6];
       gather(s, i, v, p, u, false);
       SubKinematics k[4];
@@ -373,8 +373,8 @@ double composite_strain_energy(const CompositeSet& s, std::span<const LawConstan
       const double jbar = composite_kinematics(s, i, p, u, false, 0.0, k, tr_dbar);
       double e = s.area0(i) * volumetric_energy(c.law, c.lambda, jbar);
       for (int sub = 0; sub < 4; ++sub) e += s.sub_area0(sub, i) * shear_energy(c.mu, k[sub].f);
-      energy += thickness * e;
-    }
+      return thickness * e;
+    });
   }
   return energy;
 }

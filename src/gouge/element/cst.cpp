@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "gouge/core/error.hpp"
+#include "gouge/core/ordered_sum.hpp"
 #include "gouge/element/colouring.hpp"
 #include "gouge/material/constitutive.hpp"
 
@@ -190,13 +191,12 @@ double cst_strain_energy(const CstSet& s, std::span<const LawConstants> laws, do
   double energy = 0.0;
   for (const ElementBatch& batch : s.batches) {
     const LawConstants& c = laws[batch.law];
-#pragma omp parallel for schedule(static) reduction(+ : energy)
-    for (unsigned i = batch.begin; i < batch.end; ++i) {
+    energy += ordered_sum(batch.begin, batch.end, [&](unsigned i) {
       const Mat2 gi{s.gi_xx[i], s.gi_xy[i], s.gi_yx[i], s.gi_yy[i]};
       const Mat2 f = deformation_gradient({x[s.n0[i]], y[s.n0[i]]}, {x[s.n1[i]], y[s.n1[i]]},
                                           {x[s.n2[i]], y[s.n2[i]]}, gi);
-      energy += s.area0[i] * thickness * strain_energy_density(c, f);
-    }
+      return s.area0[i] * thickness * strain_energy_density(c, f);
+    });
   }
   return energy;
 }

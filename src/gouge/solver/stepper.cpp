@@ -6,6 +6,7 @@
 #include <numeric>
 
 #include "gouge/core/error.hpp"
+#include "gouge/core/ordered_sum.hpp"
 
 namespace gouge {
 
@@ -252,13 +253,16 @@ double Stepper::strain_energy() const {
 }
 
 double Stepper::kinetic_energy_half_step() const {
-  double ke = 0.0;
   const Index n = model_.mesh.node_count();
-#pragma omp parallel for schedule(static) reduction(+ : ke) if (n >= parallel_nodes)
-  for (Index i = 0; i < n; ++i) {
-    ke += 0.5 * model_.mass[i] * (state_.vx[i] * state_.vx[i] + state_.vy[i] * state_.vy[i]);
+  auto term = [&](Index i) {
+    return 0.5 * model_.mass[i] * (state_.vx[i] * state_.vx[i] + state_.vy[i] * state_.vy[i]);
+  };
+  if (n < parallel_nodes) {
+    double ke = 0.0;
+    for (Index i = 0; i < n; ++i) ke += term(i);
+    return ke;
   }
-  return ke;
+  return ordered_sum(Index{0}, n, term);
 }
 
 void Stepper::step(bool sample) {

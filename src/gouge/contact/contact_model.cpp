@@ -70,7 +70,7 @@ std::size_t ContactModel::active_point_count() const {
   return n;
 }
 
-void ContactModel::worst_move2(const double* x, const double* y) {
+void ContactModel::measure_body_moves(const double* x, const double* y) {
   const Index n = static_cast<Index>(ct_.contact_nodes.size());
   const Index bodies = static_cast<Index>(body_moved_.size());
   const Index* nodes = ct_.contact_nodes.data();
@@ -108,7 +108,7 @@ void ContactModel::check_skin(const double* x, const double* y, bool use_bound) 
   ++skin_checks_;
   double first = INFINITY, second = INFINITY;
   if (built_) {
-    worst_move2(x, y);
+    measure_body_moves(x, y);
     // The two largest moves of different bodies (NaN positions compare false: a rebuild, which fails).
     first = second = 0.0;
     for (double m : body_moved_) {

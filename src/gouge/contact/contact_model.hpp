@@ -202,7 +202,7 @@ class ContactModel final : public ForceContributor {
   static double tangential_dissipation(const ContactPoint& p, const NodeView& view, double dt);
   void rebuild(const double* x, const double* y);
   // Sets body_moved_: each body's largest contact-node move since the last build (m).
-  void worst_move2(const double* x, const double* y);
+  void measure_body_moves(const double* x, const double* y);
   // The skin check and any rebuild; use_bound: the bound moved_ may stand in for reading the nodes.
   void check_skin(const double* x, const double* y, bool use_bound);
   // add_forces and evaluate after their skin checks.

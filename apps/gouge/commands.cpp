@@ -5,6 +5,7 @@
 #include <fmt/format.h>
 #include <chrono>
 #include <csignal>
+#include <ctime>
 #include <filesystem>
 #include <fstream>
 
@@ -78,23 +79,45 @@ int command_info(const RunOptions& o) {
   std::unique_ptr<Case> c = build_case(config);
   print_summary(*c);
   for (const std::string& line : c->info_lines()) fmt::print("{}\n", line);
-  // Estimated run time from a short timing on a scratch state.
+  // Estimated run time from a short timing on a scratch state: at least 200 steps and 0.5 s (or
+  // the whole run, if shorter), after 20 steps of warm-up.
   State state = State::at_rest(c->model);
   Stepper stepper(c->model, state, c->dt);
   c->start(stepper, state);
-  auto clock_start = std::chrono::steady_clock::now();
   const std::uint64_t warm = std::min<std::uint64_t>(20, c->total_steps);
-  const std::uint64_t n = std::min<std::uint64_t>(200, c->total_steps - warm);
-  for (std::uint64_t i = 0; i < warm + n; ++i) {
-    if (i == warm) clock_start = std::chrono::steady_clock::now();
+  for (std::uint64_t i = 0; i < warm; ++i) {
     c->before_step(stepper, state);
     stepper.step(false);
   }
-  const double per_step =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - clock_start).count() /
-      static_cast<double>(std::max<std::uint64_t>(n, 1));
-  fmt::print("timing: {:.3g} ms per step on {} threads; estimated run time {}\n", per_step * 1e3,
-             omp_get_max_threads(), format_duration(per_step * static_cast<double>(c->total_steps)));
+  auto thread_cpu_seconds = [] {
+    timespec ts{};
+    clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+    return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
+  };
+  const auto clock_start = std::chrono::steady_clock::now();
+  const double cpu_start = thread_cpu_seconds();
+  auto wall = [&] {
+    return std::chrono::duration<double>(std::chrono::steady_clock::now() - clock_start).count();
+  };
+  std::uint64_t n = 0;
+  while (warm + n < c->total_steps && (n < 200 || wall() < 0.5)) {
+    c->before_step(stepper, state);
+    stepper.step(false);
+    ++n;
+  }
+  const double wall_s = wall();
+  const double per_step = wall_s / static_cast<double>(std::max<std::uint64_t>(n, 1));
+  fmt::print("timing: {:.3g} ms per step on {} threads ({} steps); estimated run time {}\n", per_step * 1e3,
+             omp_get_max_threads(), n, format_duration(per_step * static_cast<double>(c->total_steps)));
+  // The main thread computes (or spins at the barriers) throughout: less CPU time than wall time
+  // means that other jobs took its core.
+  const double share = wall_s > 0.0 ? (thread_cpu_seconds() - cpu_start) / wall_s : 1.0;
+  if (n > 0 && share < 0.8) {
+    fmt::print(
+        "warning: the timing's main thread ran only {:.0f} % of its wall time: other jobs share the "
+        "machine, and a run with the cores free would take less than this estimate\n",
+        100.0 * share);
+  }
   return 0;
 }
 

@@ -3,8 +3,11 @@
 // anything runs with the key, the value and the reason in the message.
 #include <gtest/gtest.h>
 
+#include <sched.h>
+
 #include <array>
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -19,8 +22,7 @@ struct Result {
   std::string output;
 };
 
-Result run(const std::string& args) {
-  const std::string cmd = std::string(GOUGE_BINARY) + " " + args + " 2>&1";
+Result run_command(const std::string& cmd) {
   Result r;
   FILE* pipe = popen(cmd.c_str(), "r");
   if (pipe == nullptr) return r;
@@ -29,6 +31,10 @@ Result run(const std::string& args) {
   const int st = pclose(pipe);
   r.status = WIFEXITED(st) ? WEXITSTATUS(st) : -1;
   return r;
+}
+
+Result run(const std::string& args) {
+  return run_command(std::string(GOUGE_BINARY) + " " + args + " 2>&1");
 }
 
 std::string example() {
@@ -74,6 +80,33 @@ TEST(Cli, WaveBarRunsAndMeasuresTheWaveSpeed) {
   ctext << cfg.rdbuf();
   EXPECT_NE(ctext.str().find("nx = 250"), std::string::npos) << ctext.str();
   fs::remove_all(dir);
+}
+
+// gouge info times a few hundred steps for its estimate. With a busy loop on the same core (both
+// pinned to it by taskset), its main thread gets about half of the core, and it says so.
+TEST(Cli, InfoWarnsWhenOtherJobsShareTheCore) {
+  if (std::system("command -v taskset > /dev/null 2>&1") != 0) GTEST_SKIP() << "taskset not found";
+  cpu_set_t allowed;
+  CPU_ZERO(&allowed);
+  ASSERT_EQ(sched_getaffinity(0, sizeof(allowed), &allowed), 0);
+  int cpu = 0;
+  while (cpu < CPU_SETSIZE && !CPU_ISSET(cpu, &allowed)) ++cpu;
+  ASSERT_LT(cpu, CPU_SETSIZE);
+  const fs::path pid_file = scratch("busy_pid");
+  const std::string busy = "taskset -c " + std::to_string(cpu) +
+                           " sh -c 'while :; do :; done' > /dev/null 2>&1 & echo $! > " + pid_file.string();
+  ASSERT_EQ(std::system(busy.c_str()), 0);
+  std::string pid;
+  std::ifstream(pid_file) >> pid;
+  ASSERT_FALSE(pid.empty());
+  const Result r = run_command("taskset -c " + std::to_string(cpu) + " " + std::string(GOUGE_BINARY) +
+                               " info " + example() + " --threads 1 2>&1");
+  std::system(("kill " + pid).c_str());
+  fs::remove(pid_file);
+  std::printf("%s", r.output.c_str());
+  EXPECT_EQ(r.status, 0);
+  EXPECT_NE(r.output.find("timing: "), std::string::npos);
+  EXPECT_NE(r.output.find("warning: the timing's main thread ran only"), std::string::npos) << r.output;
 }
 
 TEST(Cli, UnknownKeyIsRefusedWithItsName) {

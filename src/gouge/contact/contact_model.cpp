@@ -188,28 +188,27 @@ void ContactModel::build_adjacency() {
   // points rather than their whole edge keeps about 30 % fewer roles in dense packings.
   const Index n = ct_.size();
   const std::size_t m = pairs_.size();
-  roles_.resize(m);
   role_gaps_.resize(2 * m);
 #pragma omp parallel for schedule(static) if (m > parallel_threshold)
   for (std::size_t k = 0; k < m; ++k) {
     const CandidatePair& p = pairs_[k];
-    const float forward = role_gap(p.first, p.second), backward = role_gap(p.second, p.first);
-    role_gaps_[2 * k] = forward;
-    role_gaps_[2 * k + 1] = backward;
-    roles_[k] = static_cast<std::uint8_t>((forward >= 0.0f ? 1 : 0) | (backward >= 0.0f ? 2 : 0));
+    role_gaps_[2 * k] = role_gap(p.first, p.second);
+    role_gaps_[2 * k + 1] = role_gap(p.second, p.first);
   }
   adjacency_begin_.assign(n + 1, 0);
   for (std::size_t k = 0; k < m; ++k) {
-    if (roles_[k] & 1) ++adjacency_begin_[pairs_[k].first + 1];
-    if (roles_[k] & 2) ++adjacency_begin_[pairs_[k].second + 1];
+    if (role_gaps_[2 * k] >= 0.0f) ++adjacency_begin_[pairs_[k].first + 1];
+    if (role_gaps_[2 * k + 1] >= 0.0f) ++adjacency_begin_[pairs_[k].second + 1];
   }
   for (Index i = 0; i < n; ++i) adjacency_begin_[i + 1] += adjacency_begin_[i];
   adjacency_.resize(adjacency_begin_[n]);
   std::vector<Index> fill(adjacency_begin_.begin(), adjacency_begin_.end() - 1);
   for (std::size_t k = 0; k < m; ++k) {
     const CandidatePair& p = pairs_[k];
-    if (roles_[k] & 1) adjacency_[fill[p.first]++] = {p.second, ct_.body[p.second], 0, role_gaps_[2 * k]};
-    if (roles_[k] & 2) adjacency_[fill[p.second]++] = {p.first, ct_.body[p.first], 0, role_gaps_[2 * k + 1]};
+    if (role_gaps_[2 * k] >= 0.0f)
+      adjacency_[fill[p.first]++] = {p.second, ct_.body[p.second], 0, role_gaps_[2 * k]};
+    if (role_gaps_[2 * k + 1] >= 0.0f)
+      adjacency_[fill[p.second]++] = {p.first, ct_.body[p.first], 0, role_gaps_[2 * k + 1]};
   }
   target_gap_.assign(n, INFINITY);
 #pragma omp parallel for schedule(dynamic, 256) if (n > parallel_threshold)

@@ -227,9 +227,8 @@ class ContactModel final : public ForceContributor {
   ContactTriangles ct_;
   BroadPhase broad_;
   std::vector<CandidatePair> pairs_;
-  std::vector<std::uint8_t> roles_;  // per pair: bit 0 first -> second possible, bit 1 the reverse
-  std::vector<float> role_gaps_;     // per pair: the gaps of the two roles (negative: not possible)
-  std::vector<float> target_gap_;    // per target: the smallest gap of its candidates
+  std::vector<float> role_gaps_;   // per pair: the gaps of the two roles (negative: not possible)
+  std::vector<float> target_gap_;  // per target: the smallest gap of its candidates
   // Per body: its contact nodes' largest move since the build at the last reading of the nodes
   // (m); moved_at_check_: moved_ then. Every node of body b has moved at most
   // body_moved_[b] + moved_ - moved_at_check_ since the build.

@@ -6,6 +6,8 @@
 // so the sums are bitwise those of a colour-by-colour scatter whatever the thread count.
 #pragma once
 
+#include <array>
+#include <cstdint>
 #include <span>
 #include <vector>
 
@@ -25,7 +27,35 @@ struct CstSet {
   std::vector<Index> element;         // index into Mesh::tri3
   std::vector<ElementBatch> batches;  // one per law, in mesh order
   NodeGather gather;
-  mutable std::vector<double> force_x, force_y;              // scratch: slot k of element i at k * size() + i
+  mutable std::vector<double> force_x, force_y;  // scratch: slot k of element i at k * size() + i
+
+  // Grains: bodies that repeat one small mesh, with the same element colours. Without viscosity
+  // they are computed four at a time, one grain per SIMD lane, their nodes' forces summed in
+  // registers in the gather's (colour) order and written once: no slots, no gather, and the same
+  // sums bit for bit. The other elements (`rest`, into their slots) and their nodes
+  // (`rest_gather`) go the general way. With viscosity in a grain's law, all elements do.
+  struct GrainMesh {
+    std::vector<std::array<std::uint8_t, 3>> element;  // local node indices (node - Body::node_begin)
+    // The forces on local node k: entry[node_begin[k]] ... entry[node_begin[k + 1] - 1], each
+    // 3 * (local element) + (corner), in colour order.
+    std::vector<std::uint16_t> node_begin;
+    std::vector<std::uint8_t> entry;
+    std::size_t nodes() const { return node_begin.empty() ? 0 : node_begin.size() - 1; }
+  };
+  static constexpr std::size_t grain_lanes = 4;
+  struct GrainBlock {
+    std::array<Index, grain_lanes> base;  // first node of each lane's grain
+    unsigned lanes;                       // lanes in use (the others repeat the last one's grain)
+    unsigned law;                         // index into the model's LawConstants
+  };
+  GrainMesh grain;
+  std::vector<GrainBlock> grain_blocks;
+  std::vector<unsigned> grain_laws;  // the laws of the grain blocks, once each
+  // G0^-1 of element e of block q, component c (xx, xy, yx, yy), lane l:
+  // grain_gi[((q * elements + e) * 4 + c) * grain_lanes + l].
+  std::vector<double> grain_gi;
+  std::vector<ElementBatch> rest;                            // the other elements: ranges inside the batches
+  NodeGather rest_gather;                                    // the nodes of the other elements
   unsigned parallel_threshold = default_parallel_threshold;  // element count for several threads
   std::size_t size() const { return n0.size(); }
 };

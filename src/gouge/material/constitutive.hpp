@@ -6,21 +6,36 @@
 #pragma once
 
 #include <cmath>
+#include <cstddef>
+#include <type_traits>
 
 #include "gouge/core/vec2.hpp"
 #include "gouge/material/material.hpp"
 
 namespace gouge {
 
-// Volumetric stress g(J) of the law (Pa).
-template <StressLaw Law>
-inline double volumetric_stress(double lambda, double j) {
+// ln J for a double or, lane by lane, for a GCC/Clang vector of doubles.
+template <class T>
+inline T log_lanes(T j) {
+  if constexpr (std::is_floating_point_v<T>) {
+    return std::log(j);
+  } else {
+    T r = j;
+    for (std::size_t l = 0; l < sizeof(T) / sizeof(double); ++l) r[l] = std::log(j[l]);
+    return r;
+  }
+}
+
+// Volumetric stress g(J) of the law (Pa); J a double or a vector of doubles (lane by lane, with
+// the same operations).
+template <StressLaw Law, class T>
+inline T volumetric_stress(double lambda, T j) {
   if constexpr (Law == StressLaw::munjiza) {
     return 0.5 * lambda * (j - 1.0 / j);
   } else if constexpr (Law == StressLaw::y_compat) {
     return lambda * (j - 1.0 / j);
   } else {
-    return lambda * std::log(j) / j;
+    return lambda * log_lanes(j) / j;
   }
 }
 

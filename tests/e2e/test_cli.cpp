@@ -109,6 +109,21 @@ TEST(Cli, InfoWarnsWhenOtherJobsShareTheCore) {
   EXPECT_NE(r.output.find("warning: the timing's main thread ran only"), std::string::npos) << r.output;
 }
 
+// A consolidation so fast that the plates' compression wave (rho c v/2, each bar closing at v/2)
+// reaches the target stress is warned of, with the speed below which it is not: the tiny preset's
+// plates have rho c = sqrt(1150 kg/m^3 x 2.5 MPa / (1 - 0.49^2)) = 61.5 kPa s/m, so at P = 12 kPa
+// the limit is 2 x 12 kPa / 61.5 kPa s/m = 0.390 m/s.
+TEST(Cli, ConsolidationFasterThanThePlatesWaveCanCarryIsWarned) {
+  const std::string tiny = std::string(GOUGE_SOURCE_DIR) + "/examples/tiny.toml";
+  const Result fast = run("info " + tiny + " --set protocol.consolidation_velocity=0.5");
+  EXPECT_EQ(fast.status, 0) << fast.output;
+  EXPECT_NE(fast.output.find("protocol.consolidation_velocity = 0.5 m/s"), std::string::npos) << fast.output;
+  EXPECT_NE(fast.output.find("below 0.39 m/s"), std::string::npos) << fast.output;
+  const Result slow = run("info " + tiny + " --set protocol.consolidation_velocity=0.38");
+  EXPECT_EQ(slow.status, 0) << slow.output;
+  EXPECT_EQ(slow.output.find("compression wave"), std::string::npos) << slow.output;
+}
+
 TEST(Cli, UnknownKeyIsRefusedWithItsName) {
   const Result r = run("info " + example() + " --set model.lenght=1.0");
   EXPECT_EQ(r.status, 1);

@@ -1,6 +1,7 @@
 #include "gouge/scenario/fault_gouge_case.hpp"
 
 #include <fmt/format.h>
+
 #include <cmath>
 
 #include "gouge/contact/contact_model.hpp"
@@ -37,6 +38,23 @@ class FaultGougeCase final : public Case {
     if (p.dt > 0.8 * stable_.dt) {
       logger()->warn("time.dt = {:.4g} s is {:.2f} of the stable limit {:.4g} s ({})", p.dt,
                      p.dt / stable_.dt, stable_.dt, stable_.limited_by);
+    }
+    // Consolidation ends when the stress on the top bar reaches its target. Each bar closes at
+    // v/2 and starts a compression wave in its plate that carries rho c v/2 at once (c the plane-
+    // stress P-wave speed sqrt(E / (rho (1 - nu^2)))): at or above the target the wave alone ends
+    // consolidation before the gouge is compacted (docs/fault_model.md, "A faster consolidation").
+    const Material& plate = p.materials.plate;
+    const double impedance = std::sqrt(plate.density * plate.youngs_modulus /
+                                       (1.0 - plate.poisson_ratio * plate.poisson_ratio));  // Pa s/m
+    const double target =
+        p.protocol.consolidation_stress > 0.0 ? p.protocol.consolidation_stress : p.protocol.normal_load;
+    const double wave = 0.5 * p.protocol.consolidation_velocity * impedance;
+    if (wave >= target) {
+      logger()->warn(
+          "protocol.consolidation_velocity = {} m/s: each bar's compression wave in its plate carries "
+          "rho*c*v/2 = {:.3g} Pa (rho*c = {:.4g} Pa s/m), at or above the consolidation stress {:.4g} Pa, so "
+          "consolidation will end on that wave, not on the compacted gouge; below {:.3g} m/s it does not",
+          p.protocol.consolidation_velocity, wave, impedance, target, 2.0 * target / impedance);
     }
     dt = p.dt;
     record_every = p.record_every;

@@ -388,56 +388,63 @@ TEST(CstKernel, EveryElementAndForceSlotIsUsedOnce) {
 // Grains (bodies of one repeated mesh) are computed four at a time with their nodes' sums in
 // registers (CstSet::GrainMesh): the forces are bitwise those of the general way (slots and node
 // gather), which the same set takes with the grain blocks removed. 11 grains of two sizes and two
-// materials (blocks of 4, 4 and 3 lanes) beside a rectangle body.
+// materials (blocks of 4, 4 and 3 lanes) beside a rectangle body. With viscosity in one grain law
+// every element goes the general way, viscous stress and dissipation included.
 TEST(CstKernel, GrainBlocksGiveTheForcesOfTheGeneralWay) {
-  for (StressLaw law : all_laws) {
-    gouge::Mesh mesh;
-    std::vector<Index> body_law;
-    mesh.add_body("block", gouge::BodyKind::block, 0, gouge::rectangle_tri3(0.01, 0.005, 4, 2),
-                  Vec2{0.0, -0.01});
-    body_law.push_back(0);
-    for (int g = 0; g < 11; ++g) {
-      const double d = g % 3 == 0 ? 1.2e-3 : 1.6e-3;
-      mesh.add_body("grain_" + std::to_string(g), gouge::BodyKind::grain, 0, gouge::grain_12gon(d),
-                    Vec2{2e-3 * g, 0.0});
-      body_law.push_back(g < 8 ? 1 : 2);  // two grain materials (laws 1 and 2)
+  for (const double eta : {0.0, 30.0})
+    for (StressLaw law : all_laws) {
+      gouge::Mesh mesh;
+      std::vector<Index> body_law;
+      mesh.add_body("block", gouge::BodyKind::block, 0, gouge::rectangle_tri3(0.01, 0.005, 4, 2),
+                    Vec2{0.0, -0.01});
+      body_law.push_back(0);
+      for (int g = 0; g < 11; ++g) {
+        const double d = g % 3 == 0 ? 1.2e-3 : 1.6e-3;
+        mesh.add_body("grain_" + std::to_string(g), gouge::BodyKind::grain, 0, gouge::grain_12gon(d),
+                      Vec2{2e-3 * g, 0.0});
+        body_law.push_back(g < 8 ? 1 : 2);  // two grain materials (laws 1 and 2)
+      }
+      mesh.finalize();
+      gouge::CstSet set = gouge::build_cst_set(mesh, body_law);
+      const std::vector<LawConstants> laws = {
+          gouge::law_constants(material(law)),
+          gouge::law_constants(
+              gouge::test::make_material("g1", 1150.0, 0.4e9, 0.4, PlaneMode::plane_stress, law, 0.0)),
+          gouge::law_constants(
+              gouge::test::make_material("g2", 1150.0, 0.2e9, 0.3, PlaneMode::plane_stress, law, eta))};
+      ASSERT_EQ(set.grain_blocks.size(), 3u);  // 8 grains of law 1, 3 of law 2
+      std::size_t lanes = 0;
+      for (const auto& b : set.grain_blocks) lanes += b.lanes;
+      EXPECT_EQ(lanes, 11u);
+      EXPECT_EQ(set.grain.nodes(), mesh.bodies[1].node_count());
+      EXPECT_EQ(set.grain.element.size(), 24u);
+      // Without the blocks: every element the general way.
+      gouge::CstSet general = set;
+      general.grain_blocks.clear();
+      gouge::Rng rng(11);
+      std::vector<double> x = mesh.x0, y = mesh.y0, vx(x.size(), 0.0), vy(x.size(), 0.0);
+      for (std::size_t i = 0; i < x.size(); ++i) {
+        x[i] += rng.uniform(-5e-5, 5e-5);
+        y[i] += rng.uniform(-5e-5, 5e-5);
+        vx[i] = rng.uniform(-0.1, 0.1);
+        vy[i] = rng.uniform(-0.1, 0.1);
+      }
+      std::vector<double> fx[2], fy[2];
+      double power[2];
+      for (int way = 0; way < 2; ++way) {
+        fx[way].assign(x.size(), 0.25);  // added to what is there
+        fy[way].assign(x.size(), -0.5);
+        const gouge::NodeView view{x.data(), y.data(), vx.data(), vy.data(), fx[way].data(), fy[way].data()};
+        power[way] = gouge::add_cst_forces(way == 0 ? set : general, laws, thickness, view);
+      }
+      EXPECT_TRUE(fx[0] == fx[1]) << gouge::stress_law_name(law) << ", eta " << eta;
+      EXPECT_TRUE(fy[0] == fy[1]) << gouge::stress_law_name(law) << ", eta " << eta;
+      EXPECT_EQ(power[0], power[1]);
+      EXPECT_EQ(power[0] > 0.0, eta > 0.0);
+      double largest = 0.0;
+      for (std::size_t i = 0; i < x.size(); ++i) largest = std::max(largest, std::abs(fx[1][i] - 0.25));
+      EXPECT_GT(largest, 1e-3);  // the perturbation loads every grain
     }
-    mesh.finalize();
-    gouge::CstSet set = gouge::build_cst_set(mesh, body_law);
-    const std::vector<LawConstants> laws = {
-        gouge::law_constants(material(law)),
-        gouge::law_constants(
-            gouge::test::make_material("g1", 1150.0, 0.4e9, 0.4, PlaneMode::plane_stress, law, 0.0)),
-        gouge::law_constants(
-            gouge::test::make_material("g2", 1150.0, 0.2e9, 0.3, PlaneMode::plane_stress, law, 0.0))};
-    ASSERT_EQ(set.grain_blocks.size(), 3u);  // 8 grains of law 1, 3 of law 2
-    std::size_t lanes = 0;
-    for (const auto& b : set.grain_blocks) lanes += b.lanes;
-    EXPECT_EQ(lanes, 11u);
-    EXPECT_EQ(set.grain.nodes(), mesh.bodies[1].node_count());
-    EXPECT_EQ(set.grain.element.size(), 24u);
-    // Without the blocks: every element the general way.
-    gouge::CstSet general = set;
-    general.grain_blocks.clear();
-    gouge::Rng rng(11);
-    std::vector<double> x = mesh.x0, y = mesh.y0, vx(x.size(), 0.0), vy(x.size(), 0.0);
-    for (std::size_t i = 0; i < x.size(); ++i) {
-      x[i] += rng.uniform(-5e-5, 5e-5);
-      y[i] += rng.uniform(-5e-5, 5e-5);
-    }
-    std::vector<double> fx[2], fy[2];
-    for (int way = 0; way < 2; ++way) {
-      fx[way].assign(x.size(), 0.25);  // added to what is there
-      fy[way].assign(x.size(), -0.5);
-      const gouge::NodeView view{x.data(), y.data(), vx.data(), vy.data(), fx[way].data(), fy[way].data()};
-      gouge::add_cst_forces(way == 0 ? set : general, laws, thickness, view);
-    }
-    EXPECT_TRUE(fx[0] == fx[1]) << gouge::stress_law_name(law);
-    EXPECT_TRUE(fy[0] == fy[1]) << gouge::stress_law_name(law);
-    double largest = 0.0;
-    for (std::size_t i = 0; i < x.size(); ++i) largest = std::max(largest, std::abs(fx[1][i] - 0.25));
-    EXPECT_GT(largest, 1e-3);  // the perturbation loads every grain
-  }
 }
 
 // Element colouring makes the nodal sums independent of the thread count: forces computed on one

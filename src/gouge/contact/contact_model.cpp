@@ -705,23 +705,12 @@ void ContactModel::evaluate_target(Index t, const Frame* frames, const NodeView&
         ++overflows;
       }
 
-      ContactPoint cp;
-      cp.a = a;
-      cp.b = b;
-      cp.c = cn;
-      cp.target = t;
-      cp.contactor = c;
-      cp.s = s;
-      cp.lambda = lambda;
-      cp.normal = normal;
-      cp.normal_force = fn;
-      cp.tangential_force = fr.force;
-      cp.friction = -fr.force * tangent;
-      cp.force = fn * normal + cp.friction;
-      cp.energy = penalty_energy(area, penalty, lmin, height, th);
-      out.push_back(cp);
+      // The record, built in place (a 136-byte copy per point otherwise).
+      const Vec2 friction = -fr.force * tangent;
+      out.emplace_back(a, b, cn, t, c, s, lambda, normal, fn, fr.force, friction, fn * normal + friction,
+                       penalty_energy(area, penalty, lmin, height, th));
       // The early half of its frictional work (velocities of this call; tangential_dissipation).
-      work.push_back(-0.5 * dt * dot(cp.friction, vt - vc));
+      work.push_back(-0.5 * dt * dot(friction, vt - vc));
     }
   }
 }

@@ -207,19 +207,6 @@ static_assert(CompositeSet::lanes == 4);
   f2y = half_t * (sxy * n01x + syy * n01y);
 }
 
-// volumetric_stress<Law> (material/constitutive.hpp) lane by lane.
-template <StressLaw Law>
-[[gnu::always_inline]] inline v4d volumetric_stress4(double lambda, v4d j) {
-  if constexpr (Law == StressLaw::munjiza) {
-    return 0.5 * lambda * (j - 1.0 / j);
-  } else if constexpr (Law == StressLaw::y_compat) {
-    return lambda * (j - 1.0 / j);
-  } else {
-    const v4d lj{std::log(j[0]), std::log(j[1]), std::log(j[2]), std::log(j[3])};
-    return lambda * lj / j;
-  }
-}
-
 // The four elements of block b: their forces in e[node][lane] (x) and e[6 + node][lane] (y).
 template <StressLaw Law>
 [[gnu::always_inline]] inline void composite_block_elastic(const CompositeSet::Block& b, const double* x,
@@ -244,7 +231,7 @@ template <StressLaw Law>
   area += j[1] * load4(b.sub_area0[1]);
   area += j[2] * load4(b.sub_area0[2]);
   area += j[3] * load4(b.sub_area0[3]);
-  const v4d g = volumetric_stress4<Law>(lambda, area / load4(b.area0));
+  const v4d g = volumetric_stress<Law>(lambda, area / load4(b.area0));
   v4d s0x, s0y, s1x, s1y, s2x, s2y;
   const v4d zero = {0.0, 0.0, 0.0, 0.0};
   // Per-node sums in sub-triangle order, each from 0 (as the element-by-element form).

@@ -15,12 +15,15 @@ namespace gouge {
 
 namespace {
 
-// The local mesh of body b, if it fits a CstSet::GrainMesh: 3-node elements only, at most 255
-// nodes and 85 elements (entries 3 e + c in a byte). The key is the node count, then the elements.
+// The local mesh of body b, if it fits a CstSet::GrainMesh: 3-node elements only, at most
+// max_grain_nodes nodes and max_grain_elements elements. The key is the node count, then the
+// elements.
 bool local_mesh(const Mesh& mesh, const Body& b, std::vector<std::uint8_t>& key) {
   key.clear();
   const Index elements = b.tri3_end - b.tri3_begin;
-  if (elements == 0 || elements > 85 || b.tri6_begin != b.tri6_end || b.node_count() > 255) return false;
+  if (elements == 0 || elements > CstSet::max_grain_elements || b.tri6_begin != b.tri6_end ||
+      b.node_count() > CstSet::max_grain_nodes)
+    return false;
   key.push_back(static_cast<std::uint8_t>(b.node_count()));
   for (Index e = b.tri3_begin; e < b.tri3_end; ++e) {
     for (Index v : mesh.tri3[e]) {
@@ -342,7 +345,7 @@ void grain_block(const CstSet& s, std::size_t q, double mu, double lambda, doubl
   const CstSet::GrainBlock& b = s.grain_blocks[q];
   const std::size_t elements = g.element.size();
   const double* gi = s.grain_gi.data() + q * elements * 4 * CstSet::grain_lanes;
-  v4d f[2 * 3 * 85];  // x and y of corner c of element e at 2 (3 e + c) and 2 (3 e + c) + 1
+  v4d f[2 * 3 * CstSet::max_grain_elements];  // x and y of corner c of element e at 2 (3 e + c) and + 1
   for (std::size_t e = 0; e < elements; ++e) {
     const auto [a, bb, d] = g.element[e];
     const v4d x0 = lanes_at(x, b.base, a), y0 = lanes_at(y, b.base, a);

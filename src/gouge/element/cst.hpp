@@ -43,6 +43,8 @@ struct CstSet {
     std::size_t nodes() const { return node_begin.empty() ? 0 : node_begin.size() - 1; }
   };
   static constexpr std::size_t grain_lanes = 4;
+  // The largest grain mesh: entries 3 e + c and local node indices fit in a byte.
+  static constexpr std::size_t max_grain_elements = 85, max_grain_nodes = 255;
   struct GrainBlock {
     std::array<Index, grain_lanes> base;  // first node of each lane's grain
     unsigned lanes;                       // lanes in use (the others repeat the last one's grain)

@@ -103,6 +103,7 @@ std::unique_ptr<Prepared> prepare(const std::string& preset, const fs::path& cac
   Case& c = *p->c;
   p->state = State::at_rest(c.model);
   p->stepper = std::make_unique<Stepper>(c.model, p->state, c.dt);
+  p->stepper->set_composite_every(c.composite_every);
   const fs::path cache = cache_dir / (preset + ".h5");
   const std::string hash = model_hash(c.model);
   if (!fresh && fs::exists(cache)) {

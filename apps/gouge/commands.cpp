@@ -83,6 +83,7 @@ int command_info(const RunOptions& o) {
   // the whole run, if shorter), after 20 steps of warm-up.
   State state = State::at_rest(c->model);
   Stepper stepper(c->model, state, c->dt);
+  stepper.set_composite_every(c->composite_every);
   c->start(stepper, state);
   const std::uint64_t warm = std::min<std::uint64_t>(20, c->total_steps);
   for (std::uint64_t i = 0; i < warm; ++i) {
@@ -219,6 +220,7 @@ int command_run(const RunOptions& o) {
 
   State state = State::at_rest(model);
   Stepper stepper(model, state, c->dt);
+  stepper.set_composite_every(c->composite_every);
   const std::string hash = model_hash(model);
   const fs::path checkpoint_path = dir / "checkpoint.h5";
   const fs::path series_path = dir / "timeseries.h5";

@@ -146,6 +146,26 @@ TEST(Cli, TimeStepAboveTheStableLimitIsRefused) {
   EXPECT_FALSE(fs::exists(dir)) << "nothing may be written before the input is validated";
 }
 
+// time.composite_every = k holds the plates' forces for k steps, which must stay within their own
+// stable step: refused above it with the key, the value, the limit and the allowed range, before
+// anything is written; within it, `gouge info` states the choice and the range.
+TEST(Cli, PlateForcesHeldBeyondTheirStableStepAreRefused) {
+  const std::string tiny = std::string(GOUGE_SOURCE_DIR) + "/examples/tiny.toml";
+  const fs::path dir = scratch("composite_every");
+  const Result r = run("run " + tiny + " -o " + dir.string() + " --set time.composite_every=200");
+  EXPECT_EQ(r.status, 1);
+  EXPECT_NE(r.output.find("time.composite_every = 200"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("stable limit"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("allowed: 1 to "), std::string::npos) << r.output;
+  EXPECT_FALSE(fs::exists(dir)) << "nothing may be written before the input is validated";
+  const Result zero = run("info " + tiny + " --set time.composite_every=0");
+  EXPECT_EQ(zero.status, 1);
+  EXPECT_NE(zero.output.find("time.composite_every"), std::string::npos) << zero.output;
+  const Result ok = run("info " + tiny + " --set time.composite_every=8");
+  EXPECT_EQ(ok.status, 0) << ok.output;
+  EXPECT_NE(ok.output.find("their forces every 8 steps"), std::string::npos) << ok.output;
+}
+
 TEST(Cli, ExistingRunDirectoryIsNotOverwrittenWithoutAsking) {
   const fs::path dir = scratch("exists");
   fs::create_directories(dir);

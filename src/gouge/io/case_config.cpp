@@ -110,6 +110,8 @@ FaultGougeParams read_fault_gouge(Config& config) {
   p.contact.validate();
 
   p.dt = config.get_double("time.dt", p.dt, Range::positive(), "s");
+  p.composite_every = static_cast<int>(
+      config.get_int("time.composite_every", p.composite_every, Range::between(1, 1000), "steps"));
 
   Config pr = config.sub("protocol");
   ProtocolParams& q = p.protocol;

@@ -45,6 +45,10 @@ class Case {
 
   Model model;
   double dt = 0.0;  // s
+  // Steps between evaluations of the 6-node composite elements' forces, which are held in between
+  // (Stepper::set_composite_every; 1: every step). The runner sets it on the Stepper before any
+  // restore.
+  int composite_every = 1;
   std::uint64_t total_steps = 0;
   std::uint64_t record_every = 1;
 

@@ -56,7 +56,29 @@ class FaultGougeCase final : public Case {
           "consolidation will end on that wave, not on the compacted gouge; below {:.3g} m/s it does not",
           p.protocol.consolidation_velocity, wave, impedance, target, 2.0 * target / impedance);
     }
+    // Multi-rate plates: the held forces advance the plates with the step k dt, which must stay
+    // within the composite elements' own stable limit.
+    if (p.composite_every > 1) {
+      const StableStep cs = composite_stable_time_step(model);
+      const int most = static_cast<int>(std::floor(cs.dt / p.dt));
+      if (p.composite_every > most) {
+        fail(
+            "time.composite_every = {}: the plates' forces held for {} steps of {:.4g} s ({:.4g} s) exceed "
+            "the "
+            "composite elements' stable limit {:.4g} s set by {}; allowed: 1 to {}",
+            p.composite_every, p.composite_every, p.dt, p.composite_every * p.dt, cs.dt, cs.limited_by,
+            std::max(1, most));
+      }
+      if (p.composite_every * p.dt > 0.8 * cs.dt) {
+        logger()->warn(
+            "time.composite_every = {}: {:.4g} s is {:.2f} of the composite elements' stable limit "
+            "{:.4g} s ({})",
+            p.composite_every, p.composite_every * p.dt, p.composite_every * p.dt / cs.dt, cs.dt,
+            cs.limited_by);
+      }
+    }
     dt = p.dt;
+    composite_every = p.composite_every;
     record_every = p.record_every;
     snapshot_every = p.snapshot_every;
     checkpoint_every = p.checkpoint_every;
@@ -102,6 +124,14 @@ class FaultGougeCase final : public Case {
     out.push_back(fmt::format("{:<44} {:>12} {:>12}", "sensors per row", meta_.sensors_top.size(), 143));
     out.push_back(fmt::format("contact triangles {}, stable time step {:.4g} s (limited by {})",
                               contact_->triangles().size(), stable_.dt, stable_.limited_by));
+    {
+      const StableStep cs = composite_stable_time_step(model);
+      out.push_back(
+          fmt::format("plates: composite elements' stable step {:.4g} s ({}); their forces every {} step{} "
+                      "(time.composite_every, 1 to {} allowed at this dt)",
+                      cs.dt, cs.limited_by, p_.composite_every, p_.composite_every == 1 ? "" : "s",
+                      std::max(1, static_cast<int>(std::floor(cs.dt / p_.dt)))));
+    }
     out.push_back(fmt::format(
         "teeth per plate {} (pitch {:.3g} mm), mean sensor spacing {:.4g} mm, gouge {:.4g} mm x "
         "{:.4g} mm before consolidation",

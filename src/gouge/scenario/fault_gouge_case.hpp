@@ -21,7 +21,10 @@ struct FaultGougeParams {
   FaultGougeMaterials materials = FaultGougeMaterials::paper();
   ContactParams contact;
   ProtocolParams protocol;
-  double dt = 1e-7;                    // s (Table 1)
+  double dt = 1e-7;  // s (Table 1)
+  // Multi-rate plates (Stepper::set_composite_every): the plates' forces every k steps, held;
+  // 1: every step (the reference path).
+  int composite_every = 1;
   std::uint64_t record_every = 20000;  // steps (2 ms at dt = 1e-7 s)
   std::uint64_t snapshot_every = 0;    // steps, 0: at the end of each phase only
   std::uint64_t checkpoint_every = 0;  // steps, 0: none

@@ -96,6 +96,9 @@ Stepper::Stepper(const Model& model, State& state, double dt) : model_(model), s
       special[model.mesh.boundary_edges[e].b] = 1;
     }
   }
+  for (const Body& b : model.mesh.bodies) {
+    if (b.tri6_end > b.tri6_begin) composite_nodes_.push_back({b.node_begin, b.node_end});
+  }
   free_mass_ = model.mass;
   for (Index i = 0; i < n; ++i) {
     if (special[i]) {
@@ -103,6 +106,63 @@ Stepper::Stepper(const Model& model, State& state, double dt) : model_(model), s
       free_mass_[i] = 0.0;
     }
   }
+}
+
+void Stepper::set_composite_every(int k) {
+  if (k < 1) fail("time.composite_every = {}: must be >= 1", k);
+  if (k == composite_every_) return;
+  composite_every_ = k;
+  composite_left_ = 0;
+  if (k > 1 && held_fx_.empty()) {
+    const Index n = model_.mesh.node_count();
+    held_fx_.assign(n, 0.0);
+    held_fy_.assign(n, 0.0);
+    predicted_x_.assign(n, 0.0);
+    predicted_y_.assign(n, 0.0);
+  }
+}
+
+double Stepper::add_held_composite_forces(const NodeView& v) {
+  // On the other steps of the window the zero-forces pass has put the held forces in fx/fy.
+  if (composite_left_ > 0) {
+    --composite_left_;
+    return held_visc_power_;
+  }
+  // x^n + (k - 1) dt/2 v^{n-1/2}: the mean of the positions x^n ... x^{n+k-1} at which the k steps
+  // would evaluate these forces, to first order in the velocity; with it the k steps give the
+  // leap-frog of step k dt for these forces (det 1).
+  const double beta = 0.5 * static_cast<double>(composite_every_ - 1) * dt_;
+  const double* x = v.x;
+  const double* y = v.y;
+  const double* vx = v.vx;
+  const double* vy = v.vy;
+  double* px = predicted_x_.data();
+  double* py = predicted_y_.data();
+  double* hx = held_fx_.data();
+  double* hy = held_fy_.data();
+  for (const auto& [begin, end] : composite_nodes_) {
+#pragma omp parallel for simd schedule(simd : static) if (end - begin >= parallel_nodes)
+    for (Index i = begin; i < end; ++i) {
+      px[i] = x[i] + beta * vx[i];
+      py[i] = y[i] + beta * vy[i];
+      hx[i] = 0.0;
+      hy[i] = 0.0;
+    }
+  }
+  const NodeView p{px, py, vx, vy, hx, hy, v.rate_lag};
+  held_visc_power_ = add_composite_forces(model_.composite, model_.laws, model_.thickness, p);
+  // This step's forces started from zero: add them (the next k - 1 steps start from them).
+  double* fx = fx_.data();
+  double* fy = fy_.data();
+  for (const auto& [begin, end] : composite_nodes_) {
+#pragma omp parallel for simd schedule(simd : static) if (end - begin >= parallel_nodes)
+    for (Index i = begin; i < end; ++i) {
+      fx[i] += hx[i];
+      fy[i] += hy[i];
+    }
+  }
+  composite_left_ = composite_every_ - 1;
+  return held_visc_power_;
 }
 
 void Stepper::set_mass_damping(double alpha) {
@@ -278,16 +338,31 @@ void Stepper::step(bool sample) {
   const Index n = model_.mesh.node_count();
   double* fx = fx_.data();
   double* fy = fy_.data();
+  if (composite_every_ > 1 && composite_left_ > 0) {
+    // Held composite forces: the plates' nodes start from them instead of zero (the same sums as
+    // zero plus them), so that no separate pass adds them. held_fx_ is zero at every other node;
+    // one loop over all nodes keeps the split among the threads of the integration's loop.
+    const double* hx = held_fx_.data();
+    const double* hy = held_fy_.data();
+#pragma omp parallel for simd schedule(simd : static) if (n >= parallel_nodes)
+    for (Index i = 0; i < n; ++i) {
+      fx[i] = hx[i];
+      fy[i] = hy[i];
+    }
+  } else {
 #pragma omp parallel for schedule(static) if (n >= parallel_nodes)
-  for (Index i = 0; i < n; ++i) {
-    fx[i] = 0.0;
-    fy[i] = 0.0;
+    for (Index i = 0; i < n; ++i) {
+      fx[i] = 0.0;
+      fy[i] = 0.0;
+    }
   }
   mark(StepTimings::zero_forces);
   const NodeView v = view();
   double visc_power = add_cst_forces(model_.cst, model_.laws, model_.thickness, v);
   mark(StepTimings::cst);
-  visc_power += add_composite_forces(model_.composite, model_.laws, model_.thickness, v);
+  visc_power += composite_every_ == 1
+                    ? add_composite_forces(model_.composite, model_.laws, model_.thickness, v)
+                    : add_held_composite_forces(v);
   mark(StepTimings::composite);
   double contact_dissipation = 0.0, contact_potential = 0.0;
   for (ForceContributor* c : contributors_) {
@@ -520,6 +595,13 @@ void Stepper::save(Blob& b) const {
   }
   b.doubles["stepper_groups"] = g;
   b.ints["stepper_group_locks"] = locks;
+  // The multi-rate window (set_composite_every): k, the steps left and the held forces.
+  b.ints["stepper_composite_window"] = {composite_every_, composite_left_};
+  if (composite_every_ > 1) {
+    b.doubles["stepper_composite_held_fx"] = held_fx_;
+    b.doubles["stepper_composite_held_fy"] = held_fy_;
+    b.doubles["stepper_composite_visc_power"] = {held_visc_power_};
+  }
 }
 
 void Stepper::restore(const Blob& b) {
@@ -554,6 +636,20 @@ void Stepper::restore(const Blob& b) {
     s.load = {v[4], v[5]};
     s.locked[0] = locks[2 * i] ? std::optional<double>(v[6]) : std::nullopt;
     s.locked[1] = locks[2 * i + 1] ? std::optional<double>(v[7]) : std::nullopt;
+  }
+  // The multi-rate window goes on where it was if the checkpoint was written with this run's k
+  // (set_composite_every before restore); otherwise (or from a checkpoint without it) a new window
+  // starts at the next step.
+  composite_left_ = 0;
+  const auto window = b.ints.find("stepper_composite_window");
+  if (window != b.ints.end() && window->second.size() == 2 && window->second[0] == composite_every_ &&
+      composite_every_ > 1) {
+    copy("stepper_composite_held_fx", held_fx_);
+    copy("stepper_composite_held_fy", held_fy_);
+    held_visc_power_ = b.get_double("stepper_composite_visc_power");
+    composite_left_ = static_cast<int>(window->second[1]);
+    if (composite_left_ < 0 || composite_left_ > composite_every_)
+      fail("checkpoint: composite window of {} steps out of range", composite_left_);
   }
 }
 

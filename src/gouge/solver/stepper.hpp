@@ -87,6 +87,18 @@ class Stepper {
   double dt() const { return dt_; }
   const std::vector<ForceContributor*>& contributors() const { return contributors_; }
 
+  // Multi-rate option for the soft bodies meshed with 6-node composite elements (the plates; the
+  // configuration key time.composite_every, docs/performance.md "Multi-rate plates"). With k > 1
+  // their element forces are computed once every k steps, at the positions predicted for the
+  // middle of the k force evaluations they stand for, x^n + (k - 1) dt/2 v^{n-1/2}, and the same
+  // forces act in each of those k steps. For a linear element this is the leap-frog update with
+  // step k dt for its forces (exact energy-conserving structure, det 1; stable while k dt stays
+  // below those elements' own stable limit), while every other force keeps the step dt. k = 1
+  // (the default) is the reference path, bit for bit; k > 1 changes the numerics (an option,
+  // its error measured in docs/performance.md). Changing k starts a new window at the next step.
+  void set_composite_every(int k);
+  int composite_every() const { return composite_every_; }
+
   // Phase timing (two clock reads per phase and step while on; off by default).
   void set_timing(bool on) { timing_ = on; }
   const StepTimings& timings() const { return timings_; }
@@ -115,6 +127,9 @@ class Stepper {
  private:
   void apply_loads(double* fx, double* fy);
   NodeView view();
+  // The held composite forces (computed first when the window is used up) added to fx/fy; returns
+  // their viscous dissipation rate (W).
+  double add_held_composite_forces(const NodeView& v);
 
   const Model& model_;
   State& state_;
@@ -147,6 +162,12 @@ class Stepper {
   EnergySample sample_;
   bool timing_ = false;
   StepTimings timings_;
+  int composite_every_ = 1;
+  int composite_left_ = 0;  // steps the held composite forces still serve (0: compute them next)
+  std::vector<std::array<Index, 2>> composite_nodes_;  // node ranges of the bodies with composite elements
+  std::vector<double> held_fx_, held_fy_;              // held forces (N) on those ranges, 0 elsewhere
+  std::vector<double> predicted_x_, predicted_y_;      // positions they were computed at (m)
+  double held_visc_power_ = 0.0;                       // W
 };
 
 }  // namespace gouge

@@ -13,10 +13,13 @@
 
 namespace gouge {
 
-StableStep element_stable_time_step(const Model& model) {
+namespace {
+
+StableStep stable_time_step(const Model& model, bool composite_only) {
   const Mesh& mesh = model.mesh;
-  StableStep best{INFINITY, "no elements"};
+  StableStep best{INFINITY, composite_only ? "no composite elements" : "no elements"};
   for (Index t = 0; t < mesh.triangles.size(); ++t) {
+    if (composite_only && mesh.triangle_composite[t] < 0) continue;
     const Tri3& tri = mesh.triangles[t];
     const Vec2 p0 = mesh.reference(tri[0]), p1 = mesh.reference(tri[1]), p2 = mesh.reference(tri[2]);
     const double area = signed_area(p0, p1, p2);
@@ -42,6 +45,16 @@ StableStep element_stable_time_step(const Model& model) {
     }
   }
   return best;
+}
+
+}  // namespace
+
+StableStep element_stable_time_step(const Model& model) {
+  return stable_time_step(model, false);
+}
+
+StableStep composite_stable_time_step(const Model& model) {
+  return stable_time_step(model, true);
 }
 
 StableStep contact_stable_time_step(const Model& model, const ContactParams& params) {

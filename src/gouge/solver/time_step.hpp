@@ -17,6 +17,9 @@ struct StableStep {
 };
 
 StableStep element_stable_time_step(const Model& model);
+// The same over the sub-triangles of the 6-node composite elements only (infinite without them):
+// the limit of the step k dt of their held forces under time.composite_every = k (Stepper).
+StableStep composite_stable_time_step(const Model& model);
 
 // Stable time step of the penalty contact springs (PHYSICS.md 1.4): dt <= 2 sqrt(m / k) for every
 // node on a boundary edge, with m its lumped mass and k the stiffness it gathers from the target

@@ -277,6 +277,7 @@ void ContactModel::prepare_parts(int parts) {
   part_contactors_.resize(static_cast<std::size_t>(parts));
   part_frames_.resize(static_cast<std::size_t>(parts));
   part_contactor_gap_.resize(static_cast<std::size_t>(parts));
+  part_targets_.resize(static_cast<std::size_t>(parts));
   // Each part's distinct contactors, in the order its candidates first name them (the order its
   // narrow phase reads them), and each candidate's slot in that list.
   std::vector<Index> slot_of(n, 0);
@@ -300,6 +301,12 @@ void ContactModel::prepare_parts(int parts) {
       gap[slot_of[c]] = std::min(gap[slot_of[c]], adjacency_[h].gap);
     }
     part_frames_[static_cast<std::size_t>(k)].resize(list.size());
+    std::vector<ActiveTarget>& targets = part_targets_[static_cast<std::size_t>(k)];
+    targets.clear();
+    for (Index t = part_begin_[static_cast<std::size_t>(k)]; t < part_begin_[static_cast<std::size_t>(k) + 1];
+         ++t) {
+      if (adjacency_begin_[t] != adjacency_begin_[t + 1]) targets.push_back({t, ct_.body[t], target_gap_[t]});
+    }
   }
 }
 
@@ -424,15 +431,16 @@ void ContactModel::evaluate_checked(const NodeView& view, double dt) {
       constexpr Index prefetch_ahead = 48;
       const Index candidates_end = adjacency_begin_[last];
       Index prefetched = adjacency_begin_[first];
-      for (Index t = first; t < last; ++t) {
+      // The targets with candidates (the others have no contacts: their history entries, if any,
+      // are dropped, as the next target's call steps past them).
+      for (const ActiveTarget& target : part_targets_[k]) {
+        const Index t = target.triangle;
         const Index goal = std::min(adjacency_begin_[t + 1] + prefetch_ahead, candidates_end);
         for (; prefetched < goal; ++prefetched) {
           __builtin_prefetch(&frames[adjacency_[prefetched].slot]);
         }
-        // Targets without candidates, or whose candidates are all too far to touch (their
-        // history entries, if any, are dropped: the next target's call steps past them).
-        if (adjacency_begin_[t] != adjacency_begin_[t + 1] &&
-            !(target_gap_[t] > body_moved[ct_.body[t]] + extra + bmax))
+        // Skipped too if its candidates are all too far to touch.
+        if (!(target.gap > body_moved[target.body] + extra + bmax))
           evaluate_target(t, frames, view, dt, extra, old, old_end, out, work, history_out, overflows);
       }
       if (timed) part_seconds_[k] += std::chrono::duration<double>(clock::now() - start).count();

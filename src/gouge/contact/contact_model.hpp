@@ -261,11 +261,19 @@ class ContactModel final : public ForceContributor {
   std::vector<PerThread<Index>> part_contactors_;
   std::vector<PerThread<Frame>> part_frames_;
   std::vector<PerThread<float>> part_contactor_gap_;  // per part and contactor: its smallest gap
-  std::vector<double> part_share_;                    // fraction of the candidates for each part, sum 1
-  std::vector<double> part_seconds_;                  // narrow-phase time of each part since prepare_parts
-  std::vector<double> part_candidates_;               // candidates of each part at prepare_parts
-  std::uint64_t part_steps_ = 0;                      // evaluations since prepare_parts
-  bool fixed_shares_ = false;                         // set_part_shares
+  // Per part: its targets that have candidates, in order, with their smallest gap and body (the
+  // narrow phase visits these only, not every contact triangle of its range).
+  struct ActiveTarget {
+    Index triangle;
+    Index body;
+    float gap;
+  };
+  std::vector<PerThread<ActiveTarget>> part_targets_;
+  std::vector<double> part_share_;       // fraction of the candidates for each part, sum 1
+  std::vector<double> part_seconds_;     // narrow-phase time of each part since prepare_parts
+  std::vector<double> part_candidates_;  // candidates of each part at prepare_parts
+  std::uint64_t part_steps_ = 0;         // evaluations since prepare_parts
+  bool fixed_shares_ = false;            // set_part_shares
   void prepare_parts(int parts);
   void update_part_shares();
   std::vector<std::uint8_t> body_kind_;  // per body

@@ -11,7 +11,10 @@
 // - on the tiny fault-gouge model (plates, grains, foams, bars and contact), the positions after
 //   the first 2 ms differ from the reference path by an amount that grows as k^2 - 1: each
 //   doubling of k multiplies it by 3-6.5 (5 and 4.2 expected for 2 -> 4 -> 8);
+// - the layer of elements with a node on a boundary edge is computed every step (a bar two
+//   elements wide follows the reference path bit for bit);
 // - a run saved in the middle of a window and restored goes on bit for bit.
+// The bar tests hold every element (set_composite_every(k, true)), the pure scheme.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -67,7 +70,7 @@ BarRun run_bar(int k, double dt, double duration) {
   const Model model = composite_bar();
   State s = fundamental_mode(model);
   Stepper st(model, s, dt);
-  st.set_composite_every(k);
+  st.set_composite_every(k, true);  // every element held: the pure scheme
   std::vector<Index> left;
   double left_mass = 0.0;
   for (Index v = 0; v < model.mesh.node_count(); ++v) {
@@ -158,7 +161,7 @@ TEST(Multirate, PhaseRunsAheadByTheLeapFrogDispersionOfTheLongStep) {
     std::printf(
         "composite bar, forces every %d steps (H = %.2f of the stable step), 40 periods: frequency above "
         "the reference path by %.4e (relative), leap-frog dispersion of H predicts %.4e (ratio %.3f, "
-        "expected 1 within 0.1)\n",
+        "expected 1 within 0.05)\n",
         k, k * 0.02, slope, predicted, slope / predicted);
     EXPECT_NEAR(slope / predicted, 1.0, 0.05);
   }
@@ -207,6 +210,37 @@ TEST(Multirate, FaultModelDepartsFromTheReferenceAsTheSquareOfTheHoldingTime) {
   EXPECT_LT(error[2] / error[1], 6.5);
 }
 
+// The surface layer (elements with a node on a boundary edge) is computed every step: in a bar
+// two elements wide every element is on the surface, so k = 10 follows the reference path bit
+// for bit; six elements wide, the inner four rows are held and the paths part.
+TEST(Multirate, SurfaceLayerIsComputedEveryStep) {
+  const gouge::test::SingleThread serial;
+  for (int rows : {2, 6}) {
+    Model model = gouge::test::one_body_model(
+        gouge::rectangle_tri6(length, width, 20, rows),
+        gouge::test::make_material("m", density, youngs, poisson, PlaneMode::plane_stress), thickness);
+    model.prepare();
+    const double dt = 0.05 * gouge::element_stable_time_step(model).dt;
+    State a = fundamental_mode(model), b = fundamental_mode(model);
+    Stepper sa(model, a, dt), sb(model, b, dt);
+    sb.set_composite_every(10);
+    for (int n = 0; n < 200; ++n) {
+      sa.step(false);
+      sb.step(false);
+    }
+    double worst = 0.0;
+    for (Index v = 0; v < model.mesh.node_count(); ++v) worst = std::max(worst, std::abs(a.x[v] - b.x[v]));
+    std::printf(
+        "composite bar %d elements wide, 200 steps with k = 10: largest difference from k = 1 %.3e m\n", rows,
+        worst);
+    if (rows == 2) {
+      EXPECT_EQ(worst, 0.0);
+    } else {
+      EXPECT_GT(worst, 0.0);
+    }
+  }
+}
+
 TEST(Multirate, RestoredInTheMiddleOfAWindowGoesOnBitForBit) {
   const gouge::test::SingleThread serial;
   const Model model = composite_bar();
@@ -214,7 +248,7 @@ TEST(Multirate, RestoredInTheMiddleOfAWindowGoesOnBitForBit) {
   const int k = 4;
   State a = fundamental_mode(model);
   Stepper sa(model, a, dt);
-  sa.set_composite_every(k);
+  sa.set_composite_every(k, true);
   for (int n = 0; n < 10; ++n) sa.step(false);  // 2 steps into the third window
   gouge::Blob blob;
   sa.save(blob);
@@ -222,7 +256,7 @@ TEST(Multirate, RestoredInTheMiddleOfAWindowGoesOnBitForBit) {
   for (int n = 0; n < 7; ++n) sa.step(false);
 
   Stepper sb(model, b, dt);
-  sb.set_composite_every(k);
+  sb.set_composite_every(k, true);
   sb.restore(blob);
   for (int n = 0; n < 7; ++n) sb.step(false);
   for (Index v = 0; v < model.mesh.node_count(); ++v) {

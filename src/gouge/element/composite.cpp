@@ -11,21 +11,26 @@
 
 namespace gouge {
 
-CompositeSet build_composite_set(const Mesh& mesh, std::span<const Index> body_law) {
-  const std::size_t n = mesh.tri6.size();
+CompositeSet build_composite_set(const Mesh& mesh, std::span<const Index> body_law,
+                                 std::span<const Index> subset) {
+  const bool all = subset.empty();
+  const std::size_t n = all ? mesh.tri6.size() : subset.size();
+  auto tri6_of = [&](std::size_t e) { return all ? static_cast<Index>(e) : subset[e]; };
   std::vector<Index> flat(6 * n), law(n);
   for (std::size_t e = 0; e < n; ++e) {
-    for (int k = 0; k < 6; ++k) flat[6 * e + k] = mesh.tri6[e][k];
-    law[e] = body_law[mesh.node_body[mesh.tri6[e][0]]];
+    const Tri6& t = mesh.tri6[tri6_of(e)];
+    for (int k = 0; k < 6; ++k) flat[6 * e + k] = t[k];
+    law[e] = body_law[mesh.node_body[t[0]]];
   }
   const auto colour = colour_elements(flat, 6, mesh.node_count());
   BatchOrder order = order_by_colour_and_law(std::vector<std::uint8_t>(n, 0), law);
 
   CompositeSet s;
   s.batches = std::move(order.batches);
-  s.element = std::move(order.order);
   s.count = n;
-  s.gather = build_node_gather(flat, 6, colour, s.element, mesh.node_count());
+  s.gather = build_node_gather(flat, 6, colour, order.order, mesh.node_count());
+  s.element = std::move(order.order);
+  for (Index& e : s.element) e = tri6_of(e);
   // The gather's slots are numbered k * n + i: renumber them to the blocked layout.
   for (Index& slot : s.gather.slot) slot = static_cast<Index>(CompositeSet::slot(slot / n, slot % n));
   s.gather.group_by_count();

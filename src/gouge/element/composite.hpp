@@ -53,7 +53,9 @@ struct CompositeSet {
   double area0(std::size_t i) const { return blocks[i / lanes].area0[i % lanes]; }
 };
 
-CompositeSet build_composite_set(const Mesh& mesh, std::span<const Index> body_law);
+// subset: the elements to take (indices into Mesh::tri6, ascending); empty: all of them.
+CompositeSet build_composite_set(const Mesh& mesh, std::span<const Index> body_law,
+                                 std::span<const Index> subset = {});
 
 // Adds internal forces to view.fx/fy; returns the viscous dissipation rate in W (rates and areas
 // on the configuration x - view.rate_lag * v, see NodeView).

@@ -64,8 +64,7 @@ class FaultGougeCase final : public Case {
       if (p.composite_every > most) {
         fail(
             "time.composite_every = {}: the plates' forces held for {} steps of {:.4g} s ({:.4g} s) exceed "
-            "the "
-            "composite elements' stable limit {:.4g} s set by {}; allowed: 1 to {}",
+            "the composite elements' stable limit {:.4g} s set by {}; allowed: 1 to {}",
             p.composite_every, p.composite_every, p.dt, p.composite_every * p.dt, cs.dt, cs.limited_by,
             std::max(1, most));
       }

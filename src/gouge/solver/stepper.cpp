@@ -108,25 +108,49 @@ Stepper::Stepper(const Model& model, State& state, double dt) : model_(model), s
   }
 }
 
-void Stepper::set_composite_every(int k) {
+void Stepper::set_composite_every(int k, bool hold_surface) {
   if (k < 1) fail("time.composite_every = {}: must be >= 1", k);
-  if (k == composite_every_) return;
+  if (k == composite_every_ && hold_surface == hold_surface_) return;
   composite_every_ = k;
   composite_left_ = 0;
-  if (k > 1 && held_fx_.empty()) {
-    const Index n = model_.mesh.node_count();
+  if (k > 1 && (held_fx_.empty() || hold_surface != hold_surface_)) {
+    hold_surface_ = hold_surface;
+    const Mesh& mesh = model_.mesh;
+    const Index n = mesh.node_count();
     held_fx_.assign(n, 0.0);
     held_fy_.assign(n, 0.0);
     predicted_x_.assign(n, 0.0);
     predicted_y_.assign(n, 0.0);
+    // The elements with a node on a boundary edge (the layer under the plates' surfaces, where
+    // contact acts) every step; the others held.
+    std::vector<std::uint8_t> surface(n, 0);
+    if (!hold_surface) {
+      for (const BoundaryEdge& e : mesh.boundary_edges) surface[e.a] = surface[e.b] = 1;
+    }
+    std::vector<Index> face, interior;
+    for (Index e = 0; e < mesh.tri6.size(); ++e) {
+      bool on_surface = false;
+      for (Index v : mesh.tri6[e]) on_surface = on_surface || surface[v] != 0;
+      (on_surface ? face : interior).push_back(e);
+    }
+    std::vector<Index> body_law(mesh.bodies.size());
+    for (Index b = 0; b < mesh.bodies.size(); ++b) body_law[b] = mesh.bodies[b].material;
+    // An empty subset means every element: keep a set only where it has elements.
+    face_set_.reset();
+    interior_set_.reset();
+    if (!face.empty()) face_set_ = build_composite_set(mesh, body_law, face);
+    if (!interior.empty()) interior_set_ = build_composite_set(mesh, body_law, interior);
   }
 }
 
 double Stepper::add_held_composite_forces(const NodeView& v) {
+  // The surface layer at every step, at x^n.
+  const double face_power =
+      face_set_ ? add_composite_forces(*face_set_, model_.laws, model_.thickness, v) : 0.0;
   // On the other steps of the window the zero-forces pass has put the held forces in fx/fy.
   if (composite_left_ > 0) {
     --composite_left_;
-    return held_visc_power_;
+    return face_power + held_visc_power_;
   }
   // x^n + (k - 1) dt/2 v^{n-1/2}: the mean of the positions x^n ... x^{n+k-1} at which the k steps
   // would evaluate these forces, to first order in the velocity; with it the k steps give the
@@ -150,7 +174,8 @@ double Stepper::add_held_composite_forces(const NodeView& v) {
     }
   }
   const NodeView p{px, py, vx, vy, hx, hy, v.rate_lag};
-  held_visc_power_ = add_composite_forces(model_.composite, model_.laws, model_.thickness, p);
+  held_visc_power_ =
+      interior_set_ ? add_composite_forces(*interior_set_, model_.laws, model_.thickness, p) : 0.0;
   // This step's forces started from zero: add them (the next k - 1 steps start from them).
   double* fx = fx_.data();
   double* fy = fy_.data();
@@ -162,7 +187,7 @@ double Stepper::add_held_composite_forces(const NodeView& v) {
     }
   }
   composite_left_ = composite_every_ - 1;
-  return held_visc_power_;
+  return face_power + held_visc_power_;
 }
 
 void Stepper::set_mass_damping(double alpha) {

@@ -96,7 +96,13 @@ class Stepper {
   // below those elements' own stable limit), while every other force keeps the step dt. k = 1
   // (the default) is the reference path, bit for bit; k > 1 changes the numerics (an option,
   // its error measured in docs/performance.md). Changing k starts a new window at the next step.
-  void set_composite_every(int k);
+  //
+  // The elements with a node on a boundary edge (the surface layer, where contact and loads act)
+  // are computed every step all the same: a node that contact makes vibrate much faster than
+  // 1/(k dt) would otherwise see held forces that correlate with its vibration and do work on
+  // it, pumping energy into the undamped plates (docs/performance.md). hold_surface = true holds
+  // those too (the pure scheme, for tests).
+  void set_composite_every(int k, bool hold_surface = false);
   int composite_every() const { return composite_every_; }
 
   // Phase timing (two clock reads per phase and step while on; off by default).
@@ -163,11 +169,15 @@ class Stepper {
   bool timing_ = false;
   StepTimings timings_;
   int composite_every_ = 1;
+  bool hold_surface_ = false;
   int composite_left_ = 0;  // steps the held composite forces still serve (0: compute them next)
   std::vector<std::array<Index, 2>> composite_nodes_;  // node ranges of the bodies with composite elements
   std::vector<double> held_fx_, held_fy_;              // held forces (N) on those ranges, 0 elsewhere
   std::vector<double> predicted_x_, predicted_y_;      // positions they were computed at (m)
   double held_visc_power_ = 0.0;                       // W
+  // The composite elements with a node on a boundary edge (computed every step) and the others
+  // (held), built by set_composite_every.
+  std::optional<CompositeSet> face_set_, interior_set_;
 };
 
 }  // namespace gouge

@@ -58,15 +58,16 @@ class FaultGougeCase final : public Case {
     }
     // Multi-rate plates: the held forces advance the plates with the step k dt, which must stay
     // within the composite elements' own stable limit.
+    composite_stable_ = composite_stable_time_step(model);
+    composite_most_ = std::max(1, static_cast<int>(std::floor(composite_stable_.dt / p.dt)));
     if (p.composite_every > 1) {
-      const StableStep cs = composite_stable_time_step(model);
-      const int most = static_cast<int>(std::floor(cs.dt / p.dt));
+      const StableStep& cs = composite_stable_;
+      const int most = composite_most_;
       if (p.composite_every > most) {
         fail(
             "time.composite_every = {}: the plates' forces held for {} steps of {:.4g} s ({:.4g} s) exceed "
             "the composite elements' stable limit {:.4g} s set by {}; allowed: 1 to {}",
-            p.composite_every, p.composite_every, p.dt, p.composite_every * p.dt, cs.dt, cs.limited_by,
-            std::max(1, most));
+            p.composite_every, p.composite_every, p.dt, p.composite_every * p.dt, cs.dt, cs.limited_by, most);
       }
       if (p.composite_every * p.dt > 0.8 * cs.dt) {
         logger()->warn(
@@ -123,14 +124,11 @@ class FaultGougeCase final : public Case {
     out.push_back(fmt::format("{:<44} {:>12} {:>12}", "sensors per row", meta_.sensors_top.size(), 143));
     out.push_back(fmt::format("contact triangles {}, stable time step {:.4g} s (limited by {})",
                               contact_->triangles().size(), stable_.dt, stable_.limited_by));
-    {
-      const StableStep cs = composite_stable_time_step(model);
-      out.push_back(
-          fmt::format("plates: composite elements' stable step {:.4g} s ({}); their forces every {} step{} "
-                      "(time.composite_every, 1 to {} allowed at this dt)",
-                      cs.dt, cs.limited_by, p_.composite_every, p_.composite_every == 1 ? "" : "s",
-                      std::max(1, static_cast<int>(std::floor(cs.dt / p_.dt)))));
-    }
+    out.push_back(
+        fmt::format("plates: composite elements' stable step {:.4g} s ({}); their forces every {} step{} "
+                    "(time.composite_every, 1 to {} allowed at this dt)",
+                    composite_stable_.dt, composite_stable_.limited_by, p_.composite_every,
+                    p_.composite_every == 1 ? "" : "s", composite_most_));
     out.push_back(fmt::format(
         "teeth per plate {} (pitch {:.3g} mm), mean sensor spacing {:.4g} mm, gouge {:.4g} mm x "
         "{:.4g} mm before consolidation",
@@ -315,6 +313,8 @@ class FaultGougeCase final : public Case {
   std::unique_ptr<FaultProtocol> protocol_;
   double closing_ = 0.0;  // m, closing distance assumed by the progress estimate
   StableStep stable_;
+  StableStep composite_stable_;   // the plates' own limit (time.composite_every)
+  int composite_most_ = 1;        // the largest time.composite_every it allows at dt
   const State* state_ = nullptr;  // the run's state (set by start), for the contact restart data
 };
 

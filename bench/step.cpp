@@ -152,6 +152,7 @@ struct Result {
   StepTimings timings;
   std::uint64_t rebuilds = 0;
   std::uint64_t skin_checks = 0;  // evaluations whose skin check read the contact nodes
+  std::uint64_t visits = 0;       // targets visited by the narrow phase (the others were asleep)
   double rebuild_ms = 0.0;        // one rebuild of the candidate pairs
   double recording_ms = 0.0;      // per step, amortised
   double elements = 0.0, points = 0.0, pairs = 0.0, candidates = 0.0;
@@ -225,6 +226,7 @@ void bm_step(benchmark::State& bs, Prepared* p, int threads, std::uint64_t steps
   s.set_timing(true);
   const std::uint64_t rebuilds0 = p->contact->rebuilds();
   const std::uint64_t checks0 = p->contact->skin_checks();
+  const std::uint64_t visits0 = p->contact->target_visits();
   std::uint64_t done = 0;
   double elapsed = 0.0;
   for (auto _ : bs) {
@@ -247,6 +249,7 @@ void bm_step(benchmark::State& bs, Prepared* p, int threads, std::uint64_t steps
   r.timings = s.timings();
   r.rebuilds = p->contact->rebuilds() - rebuilds0;
   r.skin_checks = p->contact->skin_checks() - checks0;
+  r.visits = p->contact->target_visits() - visits0;
   r.rebuild_ms = rebuild_ms(*p);
   r.recording_ms = recording_ms(*p);
   r.elements = static_cast<double>(p->elements());
@@ -276,17 +279,18 @@ void print_tables() {
     std::printf("%s: memory after set-up: resident %.1f MiB, peak (maxrss) %.1f MiB\n", name.c_str(),
                 p->rss_after_prepare_mb, p->max_rss_after_prepare_mb);
   }
-  std::printf("\n%-6s %3s %9s %12s %12s %12s %8s %9s %10s %8s\n", "preset", "thr", "ms/step", "elem-st/s",
-              "contact-st/s", "point-st/s", "points", "pairs", "candidates", "speedup");
+  std::printf("\n%-6s %3s %9s %12s %12s %12s %8s %9s %10s %8s %9s\n", "preset", "thr", "ms/step", "elem-st/s",
+              "contact-st/s", "point-st/s", "points", "pairs", "candidates", "speedup", "visited");
   for (const Result& r : results) {
     double base = 0.0;
     for (const Result& q : results) {
       if (q.preset == r.preset && q.threads == 1) base = q.ms_per_step;
     }
     const double per_s = 1e3 / r.ms_per_step;
-    std::printf("%-6s %3d %9.3f %12.3e %12.1f %12.3e %8.0f %9.0f %10.0f %8.2f\n", r.preset.c_str(), r.threads,
-                r.ms_per_step, r.elements * per_s, per_s, r.points * per_s, r.points, r.pairs, r.candidates,
-                base > 0.0 ? base / r.ms_per_step : 0.0);
+    std::printf("%-6s %3d %9.3f %12.3e %12.1f %12.3e %8.0f %9.0f %10.0f %8.2f %9.0f\n", r.preset.c_str(),
+                r.threads, r.ms_per_step, r.elements * per_s, per_s, r.points * per_s, r.points, r.pairs,
+                r.candidates, base > 0.0 ? base / r.ms_per_step : 0.0,
+                static_cast<double>(r.visits) / static_cast<double>(std::max<std::uint64_t>(r.steps, 1)));
   }
   std::printf("\nphase breakdown, ms per step (share of the step)\n%-6s %3s", "preset", "thr");
   const char* extra[] = {"rebuild(1x)", "rebuilds/1k", "checks/1k", "recording"};

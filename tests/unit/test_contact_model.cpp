@@ -514,12 +514,17 @@ TEST(ContactModel, MoveBoundSkipsSkinChecksWithoutChangingTheRebuilds) {
   EXPECT_GT(bounded.rebuilds(), 2u);  // the grains moved through the skin several times
   EXPECT_EQ(exact.skin_checks(), exact.evaluations());
   EXPECT_LT(bounded.skin_checks(), bounded.evaluations() / 2);
+  // With the bound, the targets too far from their candidates to touch them sleep: the positions
+  // above are bitwise those of visiting every target at every step.
+  EXPECT_LT(bounded.target_visits(), exact.target_visits());
   std::printf(
       "%llu rebuilds in 400 steps in both; skin checks that read the nodes: %llu with the bound, %llu "
-      "without\n",
+      "without; targets visited: %llu with the bound, %llu without\n",
       static_cast<unsigned long long>(bounded.rebuilds()),
       static_cast<unsigned long long>(bounded.skin_checks()),
-      static_cast<unsigned long long>(exact.skin_checks()));
+      static_cast<unsigned long long>(exact.skin_checks()),
+      static_cast<unsigned long long>(bounded.target_visits()),
+      static_cast<unsigned long long>(exact.target_visits()));
 
   // A node moved by hand between steps by more than the skin: after forget_move_bound() the next
   // step checks the nodes and rebuilds.

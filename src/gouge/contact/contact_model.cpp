@@ -274,9 +274,11 @@ void ContactModel::prepare_parts(int parts) {
     part_candidates_[k] =
         static_cast<double>(adjacency_begin_[part_begin_[k + 1]] - adjacency_begin_[part_begin_[k]]);
   part_steps_ = 0;
+  travel_ = 0.0;  // every target awake (wake -inf)
   part_contactors_.resize(static_cast<std::size_t>(parts));
   part_frames_.resize(static_cast<std::size_t>(parts));
-  part_contactor_gap_.resize(static_cast<std::size_t>(parts));
+  part_awake_.resize(static_cast<std::size_t>(parts));
+  part_needed_.resize(static_cast<std::size_t>(parts));
   part_targets_.resize(static_cast<std::size_t>(parts));
   // Each part's distinct contactors, in the order its candidates first name them (the order its
   // narrow phase reads them), and each candidate's slot in that list.
@@ -284,9 +286,7 @@ void ContactModel::prepare_parts(int parts) {
   std::vector<int> seen_in(n, -1);
   for (int k = 0; k < parts; ++k) {
     std::vector<Index>& list = part_contactors_[static_cast<std::size_t>(k)];
-    std::vector<float>& gap = part_contactor_gap_[static_cast<std::size_t>(k)];
     list.clear();
-    gap.clear();
     const Index h0 = adjacency_begin_[part_begin_[static_cast<std::size_t>(k)]];
     const Index h1 = adjacency_begin_[part_begin_[static_cast<std::size_t>(k) + 1]];
     for (Index h = h0; h < h1; ++h) {
@@ -295,23 +295,28 @@ void ContactModel::prepare_parts(int parts) {
         seen_in[c] = k;
         slot_of[c] = static_cast<Index>(list.size());
         list.push_back(c);
-        gap.push_back(INFINITY);
       }
       adjacency_[h].slot = slot_of[c];
-      gap[slot_of[c]] = std::min(gap[slot_of[c]], adjacency_[h].gap);
     }
     part_frames_[static_cast<std::size_t>(k)].resize(list.size());
     std::vector<ActiveTarget>& targets = part_targets_[static_cast<std::size_t>(k)];
     targets.clear();
     for (Index t = part_begin_[static_cast<std::size_t>(k)]; t < part_begin_[static_cast<std::size_t>(k) + 1];
          ++t) {
-      if (adjacency_begin_[t] != adjacency_begin_[t + 1]) targets.push_back({t, ct_.body[t], target_gap_[t]});
+      if (adjacency_begin_[t] != adjacency_begin_[t + 1])
+        targets.push_back({t, ct_.body[t], target_gap_[t], -INFINITY});
     }
   }
 }
 
 void ContactModel::add_forces(const State& state, const NodeView& view, double dt) {
-  check_skin(view.x, view.y, bound_step_ == state.step && bound_x_ == view.x);
+  const bool chained = bound_step_ == state.step && bound_x_ == view.x;
+  // Without the bound on the moves since the last evaluation, no target may stay asleep.
+  if (!chained || !std::isfinite(travel_)) {
+    wake_all_ = true;
+    travel_ = 0.0;
+  }
+  check_skin(view.x, view.y, chained);
   bound_step_ = state.step;
   bound_x_ = view.x;
   evaluate_checked(view, dt);
@@ -320,6 +325,7 @@ void ContactModel::add_forces(const State& state, const NodeView& view, double d
 void ContactModel::after_update(const State& state, double max_move) {
   if (bound_step_ != no_bound && state.step == bound_step_ + 1 && state.x.data() == bound_x_) {
     moved_ += max_move;
+    travel_ += max_move * (1.0 + 1e-12) + travel_margin;
     bound_step_ = state.step;
   } else {
     bound_step_ = no_bound;
@@ -327,6 +333,8 @@ void ContactModel::after_update(const State& state, double max_move) {
 }
 
 void ContactModel::evaluate(const NodeView& view, double dt) {
+  wake_all_ = true;
+  travel_ = 0.0;
   check_skin(view.x, view.y, false);
   bound_step_ = no_bound;
   evaluate_checked(view, dt);
@@ -384,11 +392,16 @@ void ContactModel::evaluate_checked(const NodeView& view, double dt) {
   double potential = 0.0;
   history_next_.clear();
   const bool timed = parts > 1;
+  const bool wake_all = wake_all_;
+  const double travel = travel_;
+  // A target asleep until travel + d/2, less a margin far above the rounding of d.
+  const double wake_margin = 1e-9 * skin_;
+  std::uint64_t visits = 0;
   // Each part's results (forces on the nodes, potential, late work, history) are added in part
   // order, in an ordered block as soon as the part is done and the one before it has added its
   // own: the first parts' scatter overlaps the last ones' narrow phase, and the sums are those of
   // one pass in target order.
-#pragma omp parallel reduction(+ : overflows) if (parts > 1)
+#pragma omp parallel reduction(+ : overflows, visits) if (parts > 1)
   {
 #pragma omp for ordered schedule(static, 1)
     for (int part = 0; part < parts; ++part) {
@@ -404,14 +417,34 @@ void ContactModel::evaluate_checked(const NodeView& view, double dt) {
       out.clear();
       history_out.clear();
       work.clear();
-      // Frames of this configuration for this part's contactors.
+      // The targets awake, and the contactors whose frames their candidates need: those that pass
+      // the gap test of deepest_containing.
       const std::vector<Index>& contactors = part_contactors_[k];
-      const float* contactor_gap = part_contactor_gap_[k].data();
+      std::vector<ActiveTarget>& targets = part_targets_[k];
+      std::vector<Index>& awake = part_awake_[k];
+      std::vector<std::uint8_t>& needed = part_needed_[k];
+      awake.clear();
+      needed.assign(contactors.size(), 0);
+      for (std::size_t j = 0; j < targets.size(); ++j) {
+        ActiveTarget& target = targets[j];
+        if (!wake_all && target.wake > travel) continue;  // asleep: too far to touch anything yet
+        // Skipped too if its candidates are all too far to touch (checked again at every step).
+        if (target.gap > body_moved[target.body] + extra + bmax) {
+          target.wake = -INFINITY;
+          continue;
+        }
+        awake.push_back(static_cast<Index>(j));
+        const double limit = body_moved[target.body] + 2.0 * extra;
+        for (Index h = adjacency_begin_[target.triangle]; h < adjacency_begin_[target.triangle + 1]; ++h) {
+          const Candidate& cand = adjacency_[h];
+          if (!(cand.gap > limit + body_moved[cand.body])) needed[cand.slot] = 1;
+        }
+      }
+      // Frames of this configuration for those contactors.
       Frame* frames = part_frames_[k].data();
       for (std::size_t q = 0; q < contactors.size(); ++q) {
+        if (!needed[q]) continue;
         const Index i = contactors[q];
-        if (contactor_gap[q] > body_moved[ct_.body[i]] + extra + bmax)
-          continue;  // every candidate naming it is skipped
         const Tri3& t = ct_.nodes[i];
         const double x0 = x[t[0]], y0 = y[t[0]];
         const double g11 = x[t[1]] - x0, g12 = x[t[2]] - x0;
@@ -419,29 +452,30 @@ void ContactModel::evaluate_checked(const NodeView& view, double dt) {
         const double inv = 1.0 / (g11 * g22 - g12 * g21);
         frames[q] = {x0, y0, g22 * inv, -g12 * inv, -g21 * inv, g11 * inv, t, i};
       }
-      const Index first = part_begin_[k], last = part_begin_[k + 1];
+      const Index first = part_begin_[k];
       // The last evaluation's entries of this range start at its first target's first point.
       const Index first_point = ct_.edge_begin[first] * ppe;
       const History* old_end = history_.data() + history_.size();
       const History* old = std::partition_point(static_cast<const History*>(history_.data()), old_end,
                                                 [&](const History& h) { return h.point < first_point; });
       // The contactor frames are read at random (the candidates of a target are its neighbours in
-      // space, not in memory): they are prefetched a fixed number of candidates ahead, so that their
-      // cache misses overlap instead of stalling the narrow phase one by one.
-      constexpr Index prefetch_ahead = 48;
-      const Index candidates_end = adjacency_begin_[last];
-      Index prefetched = adjacency_begin_[first];
-      // The targets with candidates (the others have no contacts: their history entries, if any,
-      // are dropped, as the next target's call steps past them).
-      for (const ActiveTarget& target : part_targets_[k]) {
-        const Index t = target.triangle;
-        const Index goal = std::min(adjacency_begin_[t + 1] + prefetch_ahead, candidates_end);
-        for (; prefetched < goal; ++prefetched) {
-          __builtin_prefetch(&frames[adjacency_[prefetched].slot]);
+      // space, not in memory): those of the targets a fixed number ahead are prefetched, so that
+      // their cache misses overlap instead of stalling the narrow phase one by one.
+      constexpr std::size_t prefetch_ahead = 24;
+      // The targets awake (the others have no contacts: their history entries, if any, are
+      // dropped, as the next target's call steps past them).
+      for (std::size_t j = 0; j < awake.size(); ++j) {
+        if (j + prefetch_ahead < awake.size()) {
+          const Index ahead = targets[awake[j + prefetch_ahead]].triangle;
+          for (Index h = adjacency_begin_[ahead]; h < adjacency_begin_[ahead + 1]; ++h)
+            __builtin_prefetch(&frames[adjacency_[h].slot]);
         }
-        // Skipped too if its candidates are all too far to touch.
-        if (!(target.gap > body_moved[target.body] + extra + bmax))
-          evaluate_target(t, frames, view, dt, extra, old, old_end, out, work, history_out, overflows);
+        ActiveTarget& target = targets[awake[j]];
+        const Index t = target.triangle;
+        ++visits;
+        const double d =
+            evaluate_target(t, frames, view, dt, extra, old, old_end, out, work, history_out, overflows);
+        target.wake = d < 0.0 ? -INFINITY : travel + 0.5 * d * (1.0 - 1e-9) - wake_margin;
       }
       if (timed) part_seconds_[k] += std::chrono::duration<double>(clock::now() - start).count();
 #pragma omp ordered
@@ -465,6 +499,8 @@ void ContactModel::evaluate_checked(const NodeView& view, double dt) {
   }
   ++part_steps_;
   history_overflows_ += overflows;
+  visits_ += visits;
+  wake_all_ = false;
   history_.swap(history_next_);
   // The early halves after all the late ones, in target order (the order of the sums before the
   // parts' results were added as they finished).
@@ -574,10 +610,10 @@ Index ContactModel::deepest_containing3(const Frame* frames, const double* px, c
   return h;
 }
 
-void ContactModel::evaluate_target(Index t, const Frame* frames, const NodeView& view, double dt,
-                                   double extra, const History*& old, const History* old_end,
-                                   std::vector<ContactPoint>& out, std::vector<double>& work,
-                                   std::vector<History>& history_out, std::uint64_t& overflows) {
+double ContactModel::evaluate_target(Index t, const Frame* frames, const NodeView& view, double dt,
+                                     double extra, const History*& old, const History* old_end,
+                                     std::vector<ContactPoint>& out, std::vector<double>& work,
+                                     std::vector<History>& history_out, std::uint64_t& overflows) {
   const double* x = view.x;
   const double* y = view.y;
   const double* vx = view.vx;
@@ -630,17 +666,25 @@ void ContactModel::evaluate_target(Index t, const Frame* frames, const NodeView&
   double best[max_points_per_triangle];
   Index best_c[max_points_per_triangle];
 
+  double distance = INFINITY;  // lower bound on the distance from the candidates (no contact)
+  bool touched = false;
   for (Index g = adj_begin; g < adj_end;) {
     // One contactor body: candidates [g, h).
     const Index body = adjacency_[g].body;
+    const double body_limit = limit + body_moved_[body];
     bool any = false;
     // The common case (one boundary edge with 3 points), vectorised.
-    const Index h = npoints == 3 ? deepest_containing3(frames, px, py, g, adj_end, limit + body_moved_[body],
-                                                       best, best_c, any)
-                                 : deepest_containing(frames, px, py, npoints, g, adj_end,
-                                                      limit + body_moved_[body], best, best_c, any);
+    const Index h =
+        npoints == 3 ? deepest_containing3(frames, px, py, g, adj_end, body_limit, best, best_c, any)
+                     : deepest_containing(frames, px, py, npoints, g, adj_end, body_limit, best, best_c, any);
+    if (!any) {
+      if (!touched)
+        distance = std::min(distance, candidate_distance(frames, px, py, npoints, g, h, body_limit));
+      g = h;
+      continue;
+    }
     g = h;
-    if (!any) continue;
+    touched = true;
 
     const double mu = params_.friction_between(target_kind, static_cast<BodyKind>(body_kind_[body]));
     for (int p = 0; p < npoints; ++p) {
@@ -721,6 +765,33 @@ void ContactModel::evaluate_target(Index t, const Frame* frames, const NodeView&
       work.push_back(-0.5 * dt * dot(friction, vt - vc));
     }
   }
+  return touched ? -1.0 : distance;
+}
+
+double ContactModel::candidate_distance(const Frame* frames, const double* px, const double* py, int npoints,
+                                        Index begin, Index end, double limit) const {
+  double distance = INFINITY;
+  for (Index h = begin; h < end; ++h) {
+    const Candidate& cand = adjacency_[h];
+    if (cand.gap > limit) {
+      // Skipped by the gap test: now at least gap - limit away (limit bounds both bodies' moves
+      // since the build, when the points were at least gap away).
+      distance = std::min(distance, static_cast<double>(cand.gap) - limit);
+      continue;
+    }
+    // The gradients of lambda_1 and lambda_2 are the rows of G^-1, that of lambda_0 minus their sum.
+    const Frame& f = frames[cand.slot];
+    const double g1 = std::sqrt(f.a * f.a + f.b * f.b), g2 = std::sqrt(f.c * f.c + f.d * f.d);
+    const double g0 = std::sqrt((f.a + f.c) * (f.a + f.c) + (f.b + f.d) * (f.b + f.d));
+    for (int p = 0; p < npoints; ++p) {
+      const double dx = px[p] - f.x0, dy = py[p] - f.y0;
+      const double l1 = f.a * dx + f.b * dy;
+      const double l2 = f.c * dx + f.d * dy;
+      const double l0 = 1.0 - l1 - l2;
+      distance = std::min(distance, barycentric_distance_bound(l0, l1, l2, g0, g1, g2));
+    }
+  }
+  return distance;
 }
 
 void ContactModel::save(Blob& blob, const NodeView* view) const {

@@ -18,6 +18,9 @@
 //     barycentric coordinates > 0, largest lambda_min) gives the contact: normal force
 //     A E_p lambda_min t along the outward unit normal of C's edge opposite the smallest lambda,
 //     friction per friction_update() with the history of the (T, edge, point, contactor body).
+//     A target with no contact, whose points were at least d from every candidate triangle, is
+//     not visited again until the bound on every node's moves since then reaches d/2 (asleep): it
+//     cannot touch a candidate before that, so the results are those of visiting it every step.
 //  3. The force F on the point goes to the target edge's nodes with weights (1 - s, s) and -F to
 //     C's nodes with weights lambda_i: linear and angular momentum are conserved exactly.
 // Forces are computed in parallel (OpenMP, per-thread buffers in target order) and added to the
@@ -132,6 +135,9 @@ class ContactModel final : public ForceContributor {
   std::uint64_t evaluations() const { return evaluations_; }
   // Evaluations whose skin check read the contact nodes (the others were skipped by the bound).
   std::uint64_t skin_checks() const { return skin_checks_; }
+  // Targets (contact triangles with candidates) the narrow phase visited, all evaluations: those
+  // asleep (too far from every candidate to touch it yet) are not visited.
+  std::uint64_t target_visits() const { return visits_; }
   std::uint64_t rebuilds() const { return rebuilds_; }
   std::size_t pair_count() const { return pairs_.size(); }
   // (target, contactor) roles of the pairs that the narrow phase tests: those with a target point
@@ -216,10 +222,22 @@ class ContactModel final : public ForceContributor {
   std::uint64_t skin_checks_ = 0;
   // old: the thread's position in history_ (advanced past this target's entries); old_end: its end.
   // extra: the growth of the bound on the moves since the last reading of the nodes, plus a margin.
-  void evaluate_target(Index t, const Frame* frames, const NodeView& view, double dt, double extra,
-                       const History*& old, const History* old_end, std::vector<ContactPoint>& out,
-                       std::vector<double>& work, std::vector<History>& history_out,
-                       std::uint64_t& overflows);
+  // Returns a lower bound on the distance of the target's points from every candidate triangle
+  // (m), or -1 if a point is inside one (a contact).
+  double evaluate_target(Index t, const Frame* frames, const NodeView& view, double dt, double extra,
+                         const History*& old, const History* old_end, std::vector<ContactPoint>& out,
+                         std::vector<double>& work, std::vector<History>& history_out,
+                         std::uint64_t& overflows);
+  // Targets asleep: a target with no contact, whose points were at least d from every candidate
+  // triangle, cannot touch one before its nodes and the contactors' have moved by d/2 each, i.e.
+  // before the bound on every node's moves, travel_, has grown by d/2. Until then it is not visited
+  // (ActiveTarget::wake): the contacts, forces and history are those of a visit, bit for bit.
+  // travel_ adds dt |v|max of each step (after_update) with a margin for the rounding of the
+  // positions; after an evaluation without that bound (wake_all_) every target is visited.
+  static constexpr double travel_margin = 1e-14;  // per step (m): far above the positions' rounding
+  double travel_ = 0.0;
+  bool wake_all_ = true;
+  std::uint64_t visits_ = 0;  // targets visited by the narrow phase, all evaluations
 
   double thickness_;
   ContactParams params_;
@@ -260,13 +278,15 @@ class ContactModel final : public ForceContributor {
   std::vector<Index> part_begin_;
   std::vector<PerThread<Index>> part_contactors_;
   std::vector<PerThread<Frame>> part_frames_;
-  std::vector<PerThread<float>> part_contactor_gap_;  // per part and contactor: its smallest gap
+  std::vector<PerThread<Index>> part_awake_;          // per part: its targets awake (part_targets_ index)
+  std::vector<PerThread<std::uint8_t>> part_needed_;  // per part and contactor: its frame is needed
   // Per part: its targets that have candidates, in order, with their smallest gap and body (the
   // narrow phase visits these only, not every contact triangle of its range).
   struct ActiveTarget {
     Index triangle;
     Index body;
     float gap;
+    double wake;  // visited again once travel_ reaches this (asleep till then)
   };
   std::vector<PerThread<ActiveTarget>> part_targets_;
   std::vector<double> part_share_;       // fraction of the candidates for each part, sum 1
@@ -308,6 +328,10 @@ class ContactModel final : public ForceContributor {
                            Index end, double limit, double* best, Index* best_c, bool& any) const;
   Index deepest_containing3(const Frame* frames, const double* px, const double* py, Index begin, Index end,
                             double limit, double* best, Index* best_c, bool& any) const;
+  // Lower bound on the distance of the npoints points from each of the candidates [begin, end),
+  // none of which holds one of them (m); limit as in deepest_containing.
+  double candidate_distance(const Frame* frames, const double* px, const double* py, int npoints, Index begin,
+                            Index end, double limit) const;
   // The gap of the role (see Candidate), or -1 if no target point came within the skin.
   float role_gap(Index target, Index contactor) const;
 };

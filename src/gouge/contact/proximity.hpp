@@ -54,6 +54,18 @@ inline double point_triangle_distance2(Vec2 p, const std::array<Vec2, 3>& t) {
                    point_segment_distance2(p, t[2], t[0])});
 }
 
+// Lower bound on the distance from a triangle of a point with barycentric coordinates
+// (l0, l1, l2) in it, given the lengths of their gradients, g_i = |grad lambda_i| = 1 / h_i (h_i:
+// the triangle's height over the edge opposite vertex i). lambda_i / g_i is the signed distance
+// from the line of that edge, positive on the triangle's side, so a point outside the edge's
+// half-plane is at least -lambda_i / g_i from the triangle; the bound is exact where the nearest
+// point of the triangle is inside an edge. Not positive for a point in the triangle. For the
+// narrow phase: a target point this far from a contactor cannot enter it before the two have
+// closed in by that much.
+inline double barycentric_distance_bound(double l0, double l1, double l2, double g0, double g1, double g2) {
+  return std::max({-l0 / g0, -l1 / g1, -l2 / g2});
+}
+
 // Squared distance between the segment [a, b] and the (filled) triangle t: zero if they meet.
 inline double segment_triangle_distance2(Vec2 a, Vec2 b, const std::array<Vec2, 3>& t) {
   if (point_in_triangle(a, t) || point_in_triangle(b, t)) return 0.0;

@@ -1,8 +1,12 @@
 #include "gouge/contact/contact_model.hpp"
 
 #include <omp.h>
+#if defined(__AVX__)
+#include <immintrin.h>
+#endif
 
 #include <algorithm>
+#include <bit>
 #include <chrono>
 #include <cmath>
 #include <map>
@@ -15,6 +19,19 @@
 namespace gouge {
 
 namespace {
+
+// Four doubles and four masks (GCC/Clang vector extension; AVX2 with -march=x86-64-v3).
+using v4d = double __attribute__((vector_size(32)));
+using v4l = long long __attribute__((vector_size(32)));
+
+// Lane by lane the correctly rounded square root, as std::sqrt.
+v4d sqrt4(v4d v) {
+#if defined(__AVX__)
+  return std::bit_cast<v4d>(_mm256_sqrt_pd(std::bit_cast<__m256d>(v)));
+#else
+  return v4d{std::sqrt(v[0]), std::sqrt(v[1]), std::sqrt(v[2]), std::sqrt(v[3])};
+#endif
+}
 
 constexpr int max_points_per_triangle = 3 * 16;
 // Loops shorter than this run on one thread (a parallel region costs more than they do).
@@ -278,6 +295,7 @@ void ContactModel::prepare_parts(int parts) {
   part_contactors_.resize(static_cast<std::size_t>(parts));
   part_frames_.resize(static_cast<std::size_t>(parts));
   part_awake_.resize(static_cast<std::size_t>(parts));
+  part_wake_.resize(static_cast<std::size_t>(parts));
   part_needed_.resize(static_cast<std::size_t>(parts));
   part_targets_.resize(static_cast<std::size_t>(parts));
   // Each part's distinct contactors, in the order its candidates first name them (the order its
@@ -303,9 +321,9 @@ void ContactModel::prepare_parts(int parts) {
     targets.clear();
     for (Index t = part_begin_[static_cast<std::size_t>(k)]; t < part_begin_[static_cast<std::size_t>(k) + 1];
          ++t) {
-      if (adjacency_begin_[t] != adjacency_begin_[t + 1])
-        targets.push_back({t, ct_.body[t], target_gap_[t], -INFINITY});
+      if (adjacency_begin_[t] != adjacency_begin_[t + 1]) targets.push_back({t, ct_.body[t], target_gap_[t]});
     }
+    part_wake_[static_cast<std::size_t>(k)].assign(targets.size(), -INFINITY);
   }
 }
 
@@ -394,6 +412,9 @@ void ContactModel::evaluate_checked(const NodeView& view, double dt) {
   const bool timed = parts > 1;
   const bool wake_all = wake_all_;
   const double travel = travel_;
+  // The wakes are floats rounded down, compared with travel rounded up: a target may wake early.
+  float travel_up = static_cast<float>(travel);
+  if (static_cast<double>(travel_up) < travel) travel_up = std::nextafter(travel_up, INFINITY);
   // A target asleep until travel + d/2, less a margin far above the rounding of d.
   const double wake_margin = 1e-9 * skin_;
   std::uint64_t visits = 0;
@@ -423,23 +444,34 @@ void ContactModel::evaluate_checked(const NodeView& view, double dt) {
       std::vector<ActiveTarget>& targets = part_targets_[k];
       std::vector<Index>& awake = part_awake_[k];
       std::vector<std::uint8_t>& needed = part_needed_[k];
-      awake.clear();
+      float* wake = part_wake_[k].data();
+      // Those not asleep (a branch-free pass: which are asleep follows no pattern).
+      const std::size_t nt = targets.size();
+      awake.resize(nt);
+      std::size_t na = 0;
+      for (std::size_t j = 0; j < nt; ++j) {
+        awake[na] = static_cast<Index>(j);
+        na += static_cast<std::size_t>(wake_all || !(wake[j] > travel_up));
+      }
+      awake.resize(na);
       needed.assign(contactors.size(), 0);
-      for (std::size_t j = 0; j < targets.size(); ++j) {
-        ActiveTarget& target = targets[j];
-        if (!wake_all && target.wake > travel) continue;  // asleep: too far to touch anything yet
+      std::size_t kept = 0;
+      for (std::size_t q = 0; q < na; ++q) {
+        const Index j = awake[q];
+        const ActiveTarget& target = targets[j];
         // Skipped too if its candidates are all too far to touch (checked again at every step).
         if (target.gap > body_moved[target.body] + extra + bmax) {
-          target.wake = -INFINITY;
+          wake[j] = -INFINITY;
           continue;
         }
-        awake.push_back(static_cast<Index>(j));
+        awake[kept++] = j;
         const double limit = body_moved[target.body] + 2.0 * extra;
         for (Index h = adjacency_begin_[target.triangle]; h < adjacency_begin_[target.triangle + 1]; ++h) {
           const Candidate& cand = adjacency_[h];
           if (!(cand.gap > limit + body_moved[cand.body])) needed[cand.slot] = 1;
         }
       }
+      awake.resize(kept);
       // Frames of this configuration for those contactors.
       Frame* frames = part_frames_[k].data();
       for (std::size_t q = 0; q < contactors.size(); ++q) {
@@ -464,19 +496,26 @@ void ContactModel::evaluate_checked(const NodeView& view, double dt) {
       constexpr std::size_t prefetch_ahead = 24;
       // The targets awake (the others have no contacts: their history entries, if any, are
       // dropped, as the next target's call steps past them).
+      Batch batch;
       for (std::size_t j = 0; j < awake.size(); ++j) {
         if (j + prefetch_ahead < awake.size()) {
           const Index ahead = targets[awake[j + prefetch_ahead]].triangle;
           for (Index h = adjacency_begin_[ahead]; h < adjacency_begin_[ahead + 1]; ++h)
             __builtin_prefetch(&frames[adjacency_[h].slot]);
         }
-        ActiveTarget& target = targets[awake[j]];
-        const Index t = target.triangle;
+        const Index t = targets[awake[j]].triangle;
         ++visits;
-        const double d =
-            evaluate_target(t, frames, view, dt, extra, old, old_end, out, work, history_out, overflows);
-        target.wake = d < 0.0 ? -INFINITY : travel + 0.5 * d * (1.0 - 1e-9) - wake_margin;
+        const double d = evaluate_target(t, frames, view, dt, extra, old, old_end, batch, out, work,
+                                         history_out, overflows);
+        float w = -INFINITY;
+        if (d >= 0.0) {
+          const double at = travel + 0.5 * d * (1.0 - 1e-9) - wake_margin;
+          w = static_cast<float>(at);
+          if (static_cast<double>(w) > at) w = std::nextafter(w, -INFINITY);
+        }
+        wake[awake[j]] = w;
       }
+      flush(batch, view, dt, out, work, history_out);
       if (timed) part_seconds_[k] += std::chrono::duration<double>(clock::now() - start).count();
 #pragma omp ordered
       {
@@ -579,8 +618,6 @@ Index ContactModel::deepest_containing3(const Frame* frames, const double* px, c
                                         bool& any) const {
   // The three points in the lanes of one 4-wide vector (GCC/Clang vector extension; AVX2 with
   // -march=x86-64-v3); lane 3 repeats point 0 and is ignored.
-  using v4d = double __attribute__((vector_size(32)));
-  using v4l = long long __attribute__((vector_size(32)));
   const v4d lx = {px[0], px[1], px[2], px[0]}, ly = {py[0], py[1], py[2], py[0]};
   v4d b = {0.0, 0.0, 0.0, 0.0};
   v4l bc = {0, 0, 0, 0};
@@ -611,13 +648,11 @@ Index ContactModel::deepest_containing3(const Frame* frames, const double* px, c
 }
 
 double ContactModel::evaluate_target(Index t, const Frame* frames, const NodeView& view, double dt,
-                                     double extra, const History*& old, const History* old_end,
+                                     double extra, const History*& old, const History* old_end, Batch& batch,
                                      std::vector<ContactPoint>& out, std::vector<double>& work,
                                      std::vector<History>& history_out, std::uint64_t& overflows) {
   const double* x = view.x;
   const double* y = view.y;
-  const double* vx = view.vx;
-  const double* vy = view.vy;
   const int ppe = params_.points_per_edge;
   const Index first_edge = ct_.edge_begin[t];
   const int edges = static_cast<int>(ct_.edge_begin[t + 1] - first_edge);
@@ -653,13 +688,6 @@ double ContactModel::evaluate_target(Index t, const Frame* frames, const NodeVie
       }
     }
   }
-  // The length each point of edge tributary_edge stands for, A = l_t / n_t (computed when one of
-  // its points is inside).
-  double tributary = 0.0;
-  int tributary_edge = -1;
-
-  const double penalty = params_.penalty;
-  const double th = thickness_;
   const BodyKind target_kind = static_cast<BodyKind>(body_kind_[ct_.body[t]]);
   // Candidates of contactor body b farther than B(target body) + B(b) are skipped (gap test).
   const double limit = body_moved_[ct_.body[t]] + 2.0 * extra;
@@ -697,75 +725,166 @@ double ContactModel::evaluate_target(Index t, const Frame* frames, const NodeVie
       const double l2 = f.c * dx + f.d * dy;
       const std::array<double, 3> lambda{1.0 - l1 - l2, l1, l2};
       const int i = smallest_coordinate(lambda);
-      const double lmin = lambda[static_cast<std::size_t>(i)];
-      const Index v1 = cn[static_cast<std::size_t>((i + 1) % 3)],
-                  v2 = cn[static_cast<std::size_t>((i + 2) % 3)];
-      const Vec2 edge{x[v2] - x[v1], y[v2] - y[v1]};
-      const double lc = norm(edge);
-      const Vec2 normal{edge.y / lc, -edge.x / lc};
-      const double twice_area = 1.0 / (f.a * f.d - f.b * f.c);
-      const double height = twice_area / lc;
       const int e = p / ppe;
       const auto [a, b] = ct_.edge_nodes[first_edge + static_cast<Index>(e)];
-      if (tributary_edge != e) {
-        const double ex = x[b] - x[a], ey = y[b] - y[a];
-        tributary = std::sqrt(ex * ex + ey * ey) / ppe;  // A = l_t / n_t
-        tributary_edge = e;
-      }
-      const double area = tributary;
-      const double fn = penalty_normal_force(area, penalty, lmin, th);
+      const int k = batch.n;
+      batch.a[k] = a;
+      batch.b[k] = b;
+      batch.v1[k] = cn[static_cast<std::size_t>((i + 1) % 3)];
+      batch.v2[k] = cn[static_cast<std::size_t>((i + 2) % 3)];
+      batch.t[k] = t;
+      batch.c[k] = c;
+      batch.cn[k] = cn;
+      batch.s[k] = point_s_[static_cast<std::size_t>(p % ppe)];
+      batch.l0[k] = lambda[0];
+      batch.l1[k] = l1;
+      batch.l2[k] = l2;
+      batch.lmin[k] = lambda[static_cast<std::size_t>(i)];
+      batch.det[k] = f.a * f.d - f.b * f.c;
+      batch.mu[k] = mu;
 
       // Friction history of (point, contactor body). The friction acts along its reference edge:
       // the contacting edge e*, except where e* is an interior edge of the contactor body (within
       // about one penetration depth of a surface node) and the history has a boundary edge, which
-      // then stays the reference.
+      // then stays the reference. Otherwise, where the edge changed, the slip is projected.
       const Index point = point_base + static_cast<Index>(p);
       Index reference = 4 * c + static_cast<Index>(i);
-      Vec2 ref_edge = edge;
-      double ref_length = lc;
       double slip = 0.0;
+      bool keep_old = false, project = false;
+      batch.o1[k] = batch.v1[k];
+      batch.o2[k] = batch.v2[k];
       for (const History* o = old_first; o != old_last; ++o) {
         if (o->point != point || o->body != body) continue;  // (point, body) is unique in a list
         slip = o->slip;
         if (o->edge != reference) {
-          const Vec2 old_edge = edge_vector(o->edge, x, y);
-          const double old_length = norm(old_edge);
+          const Tri3& ot = ct_.nodes[o->edge / 4];
+          batch.o1[k] = ot[(o->edge % 4 + 1) % 3];
+          batch.o2[k] = ot[(o->edge % 4 + 2) % 3];
           if (!is_boundary_edge(reference) && is_boundary_edge(o->edge)) {
             reference = o->edge;
-            ref_edge = old_edge;
-            ref_length = old_length;
+            keep_old = true;
           } else {
-            // Moved into another element or onto another edge of the same body: project.
-            slip *= dot(old_edge, edge) / (old_length * lc);
+            project = true;  // moved into another element or onto another edge of the same body
           }
         }
         break;
       }
-      const Vec2 tangent = (1.0 / ref_length) * ref_edge;
-      const double s = point_s_[static_cast<std::size_t>(p % ppe)];
-      const Vec2 vt{(1.0 - s) * vx[a] + s * vx[b], (1.0 - s) * vy[a] + s * vy[b]};
-      const Vec2 vc{lambda[0] * vx[cn[0]] + lambda[1] * vx[cn[1]] + lambda[2] * vx[cn[2]],
-                    lambda[0] * vy[cn[0]] + lambda[1] * vy[cn[1]] + lambda[2] * vy[cn[2]]};
-      const double slip_rate = dot(vt - vc, tangent);
-      const double kt = area * penalty * th / ref_length;
-      const FrictionUpdate fr = friction_update(slip, slip_rate, dt, kt, mu * fn);
-
+      batch.point[k] = point;
+      batch.body[k] = body;
+      batch.reference[k] = reference;
+      batch.slip[k] = slip;
+      batch.keep_old[k] = keep_old ? -1 : 0;
+      batch.project[k] = project ? -1 : 0;
       if (written[p] < history_slots) {
-        history_out.push_back({point, body, reference, fr.slip});
+        batch.write[k] = true;
         ++written[p];
       } else {
+        batch.write[k] = false;
         ++overflows;
       }
-
-      // The record, built in place (a 136-byte copy per point otherwise).
-      const Vec2 friction = -fr.force * tangent;
-      out.emplace_back(a, b, cn, t, c, s, lambda, normal, fn, fr.force, friction, fn * normal + friction,
-                       penalty_energy(area, penalty, lmin, height, th));
-      // The early half of its frictional work (velocities of this call; tangential_dissipation).
-      work.push_back(-0.5 * dt * dot(friction, vt - vc));
+      if (++batch.n == Batch::lanes) flush(batch, view, dt, out, work, history_out);
     }
   }
   return touched ? -1.0 : distance;
+}
+
+void ContactModel::flush(Batch& q, const NodeView& view, double dt, std::vector<ContactPoint>& out,
+                         std::vector<double>& work, std::vector<History>& history_out) const {
+  // One contact per lane (GCC/Clang vector extension, as in deepest_containing3), with the
+  // arithmetic of the scalar code it stands for, operation by operation; lanes past q.n repeat
+  // lane 0 and are ignored.
+  const int n = q.n;
+  if (n == 0) return;
+  for (int k = n; k < Batch::lanes; ++k) {
+    q.a[k] = q.a[0];
+    q.b[k] = q.b[0];
+    q.v1[k] = q.v1[0];
+    q.v2[k] = q.v2[0];
+    q.o1[k] = q.o1[0];
+    q.o2[k] = q.o2[0];
+    q.cn[k] = q.cn[0];
+    q.s[k] = q.s[0];
+    q.l0[k] = q.l0[0];
+    q.l1[k] = q.l1[0];
+    q.l2[k] = q.l2[0];
+    q.lmin[k] = q.lmin[0];
+    q.det[k] = q.det[0];
+    q.slip[k] = q.slip[0];
+    q.mu[k] = q.mu[0];
+    q.keep_old[k] = q.keep_old[0];
+    q.project[k] = q.project[0];
+  }
+  auto load = [](const double* v) { return v4d{v[0], v[1], v[2], v[3]}; };
+  auto gather = [](const double* v, const Index* i) { return v4d{v[i[0]], v[i[1]], v[i[2]], v[i[3]]}; };
+  auto gather_c = [&](const double* v, int j) {
+    return v4d{v[q.cn[0][j]], v[q.cn[1][j]], v[q.cn[2][j]], v[q.cn[3][j]]};
+  };
+  const double* x = view.x;
+  const double* y = view.y;
+  const double* vx = view.vx;
+  const double* vy = view.vy;
+  const double penalty = params_.penalty;
+  const double th = thickness_;
+  const int ppe = params_.points_per_edge;
+
+  const v4d l0 = load(q.l0), l1 = load(q.l1), l2 = load(q.l2), lmin = load(q.lmin), s = load(q.s);
+  // The contacting edge, its outward normal and the triangle's height over it.
+  const v4d ex = gather(x, q.v2) - gather(x, q.v1), ey = gather(y, q.v2) - gather(y, q.v1);
+  const v4d lc = sqrt4(ex * ex + ey * ey);
+  const v4d nx = ey / lc, ny = -ex / lc;
+  const v4d twice_area = 1.0 / load(q.det);
+  const v4d height = twice_area / lc;
+  // A = l_t / n_t, the length the point stands for.
+  const v4d tx_ = gather(x, q.b) - gather(x, q.a), ty_ = gather(y, q.b) - gather(y, q.a);
+  const v4d area = sqrt4(tx_ * tx_ + ty_ * ty_) / static_cast<double>(ppe);
+  const v4d fn = area * penalty * lmin * th;  // penalty_normal_force
+  // The history's edge: kept as the reference, or the slip projected onto the new edge.
+  const v4l keep = {q.keep_old[0], q.keep_old[1], q.keep_old[2], q.keep_old[3]};
+  const v4l project = {q.project[0], q.project[1], q.project[2], q.project[3]};
+  const v4d ox = gather(x, q.o2) - gather(x, q.o1), oy = gather(y, q.o2) - gather(y, q.o1);
+  const v4d old_length = sqrt4(ox * ox + oy * oy);
+  const v4d rx = keep ? ox : ex, ry = keep ? oy : ey;
+  const v4d ref_length = keep ? old_length : lc;
+  const v4d slip0 = load(q.slip);
+  const v4d slip = project ? slip0 * ((ox * ex + oy * ey) / (old_length * lc)) : slip0;
+  const v4d inv = 1.0 / ref_length;
+  const v4d tanx = inv * rx, tany = inv * ry;
+  // Relative velocity of the target point against the contactor's material point.
+  const v4d vtx = (1.0 - s) * gather(vx, q.a) + s * gather(vx, q.b);
+  const v4d vty = (1.0 - s) * gather(vy, q.a) + s * gather(vy, q.b);
+  const v4d vcx = l0 * gather_c(vx, 0) + l1 * gather_c(vx, 1) + l2 * gather_c(vx, 2);
+  const v4d vcy = l0 * gather_c(vy, 0) + l1 * gather_c(vy, 1) + l2 * gather_c(vy, 2);
+  const v4d rvx = vtx - vcx, rvy = vty - vcy;
+  const v4d slip_rate = rvx * tanx + rvy * tany;
+  const v4d kt = area * penalty * th / ref_length;
+  const v4d cap = load(q.mu) * fn;
+  // friction_update, both branches and a select.
+  const v4d d = slip + slip_rate * dt;
+  const v4d trial = kt * d;
+  const v4l magnitude = ~(v4l{} + (1LL << 63)), sign = v4l{} + (1LL << 63);
+  const v4l sliding = std::bit_cast<v4d>(std::bit_cast<v4l>(trial) & magnitude) > cap;  // |trial| > cap
+  const v4d slide_force =
+      std::bit_cast<v4d>((std::bit_cast<v4l>(cap) & magnitude) | (std::bit_cast<v4l>(d) & sign));  // copysign
+  const v4d zero = {0.0, 0.0, 0.0, 0.0};
+  const v4d slide_slip = cap > zero ? slide_force / kt : zero;
+  const v4d force_t = sliding ? slide_force : trial;
+  const v4d new_slip = sliding ? slide_slip : d;
+  const v4d mf = -force_t;
+  const v4d frx = mf * tanx, fry = mf * tany;
+  const v4d fx = fn * nx + frx, fy = fn * ny + fry;
+  const v4d energy = 0.5 * area * penalty * th * height * lmin * lmin;  // penalty_energy
+  const v4d early = -0.5 * dt * (frx * rvx + fry * rvy);
+
+  for (int k = 0; k < n; ++k) {
+    if (q.write[k]) history_out.push_back({q.point[k], q.body[k], q.reference[k], new_slip[k]});
+    // The record, built in place (a 136-byte copy per point otherwise).
+    out.emplace_back(q.a[k], q.b[k], q.cn[k], q.t[k], q.c[k], q.s[k],
+                     std::array<double, 3>{q.l0[k], q.l1[k], q.l2[k]}, Vec2{nx[k], ny[k]}, fn[k], force_t[k],
+                     Vec2{frx[k], fry[k]}, Vec2{fx[k], fy[k]}, energy[k]);
+    // The early half of its frictional work (velocities of this call; tangential_dissipation).
+    work.push_back(early[k]);
+  }
+  q.n = 0;
 }
 
 double ContactModel::candidate_distance(const Frame* frames, const double* px, const double* py, int npoints,

@@ -221,17 +221,35 @@ class ContactModel final : public ForceContributor {
   const double* bound_x_ = nullptr;
   std::uint64_t skin_checks_ = 0;
   // old: the thread's position in history_ (advanced past this target's entries); old_end: its end.
+  // The contacts the narrow phase finds, computed four at a time in the lanes of a vector, in the
+  // order found: what evaluate_target knows of each (its point, the contactor triangle and its
+  // coordinates, the edges and history of the friction), then flush() computes the forces with
+  // the arithmetic of one contact per lane and writes the records, work and history in order.
+  struct Batch {
+    static constexpr int lanes = 4;
+    int n = 0;
+    Index a[lanes], b[lanes];    // target edge
+    Index v1[lanes], v2[lanes];  // contacting edge of the contactor
+    Index o1[lanes], o2[lanes];  // the history's edge (v1, v2 where there is none or it is the same)
+    Index t[lanes], c[lanes], point[lanes], body[lanes], reference[lanes];
+    Tri3 cn[lanes];
+    double s[lanes], l0[lanes], l1[lanes], l2[lanes], lmin[lanes], det[lanes], slip[lanes], mu[lanes];
+    long long keep_old[lanes], project[lanes];  // all bits set or none (vector masks)
+    bool write[lanes];                          // into the history (a slot was free)
+  };
+  void flush(Batch& batch, const NodeView& view, double dt, std::vector<ContactPoint>& out,
+             std::vector<double>& work, std::vector<History>& history_out) const;
   // extra: the growth of the bound on the moves since the last reading of the nodes, plus a margin.
   // Returns a lower bound on the distance of the target's points from every candidate triangle
   // (m), or -1 if a point is inside one (a contact).
   double evaluate_target(Index t, const Frame* frames, const NodeView& view, double dt, double extra,
-                         const History*& old, const History* old_end, std::vector<ContactPoint>& out,
-                         std::vector<double>& work, std::vector<History>& history_out,
-                         std::uint64_t& overflows);
+                         const History*& old, const History* old_end, Batch& batch,
+                         std::vector<ContactPoint>& out, std::vector<double>& work,
+                         std::vector<History>& history_out, std::uint64_t& overflows);
   // Targets asleep: a target with no contact, whose points were at least d from every candidate
   // triangle, cannot touch one before its nodes and the contactors' have moved by d/2 each, i.e.
   // before the bound on every node's moves, travel_, has grown by d/2. Until then it is not visited
-  // (ActiveTarget::wake): the contacts, forces and history are those of a visit, bit for bit.
+  // (part_wake_): the contacts, forces and history are those of a visit, bit for bit.
   // travel_ adds dt |v|max of each step (after_update) with a margin for the rounding of the
   // positions; after an evaluation without that bound (wake_all_) every target is visited.
   static constexpr double travel_margin = 1e-14;  // per step (m): far above the positions' rounding
@@ -278,6 +296,9 @@ class ContactModel final : public ForceContributor {
   std::vector<Index> part_begin_;
   std::vector<PerThread<Index>> part_contactors_;
   std::vector<PerThread<Frame>> part_frames_;
+  // Per part and target of part_targets_: visited again once travel_ reaches this (m, rounded
+  // down; asleep till then).
+  std::vector<PerThread<float>> part_wake_;
   std::vector<PerThread<Index>> part_awake_;          // per part: its targets awake (part_targets_ index)
   std::vector<PerThread<std::uint8_t>> part_needed_;  // per part and contactor: its frame is needed
   // Per part: its targets that have candidates, in order, with their smallest gap and body (the
@@ -286,7 +307,6 @@ class ContactModel final : public ForceContributor {
     Index triangle;
     Index body;
     float gap;
-    double wake;  // visited again once travel_ reaches this (asleep till then)
   };
   std::vector<PerThread<ActiveTarget>> part_targets_;
   std::vector<double> part_share_;       // fraction of the candidates for each part, sum 1

@@ -70,6 +70,13 @@ ContactModel::ContactModel(const Mesh& mesh, double thickness, const ContactPara
       fail("contact: the nodes of body {} are not contiguous", b);
   }
   body_moved_.assign(mesh.bodies.size(), 0.0);
+  body_node_begin_.assign(mesh.bodies.size(), 0);
+  body_node_end_.assign(mesh.bodies.size(), 0);
+  for (std::size_t b = 0; b < mesh.bodies.size(); ++b) {
+    if (body_slot_begin_[b + 1] == body_slot_begin_[b]) continue;
+    body_node_begin_[b] = mesh.bodies[b].node_begin;
+    body_node_end_[b] = mesh.bodies[b].node_end;
+  }
   for (int k = 0; k < params_.points_per_edge; ++k)
     point_s_[k] = target_point_parameter(k, params_.points_per_edge);
 }
@@ -291,11 +298,13 @@ void ContactModel::prepare_parts(int parts) {
     part_candidates_[k] =
         static_cast<double>(adjacency_begin_[part_begin_[k + 1]] - adjacency_begin_[part_begin_[k]]);
   part_steps_ = 0;
-  travel_ = 0.0;  // every target awake (wake -inf)
+  reset_travel();  // every target awake (wake -inf)
   part_contactors_.resize(static_cast<std::size_t>(parts));
   part_frames_.resize(static_cast<std::size_t>(parts));
   part_awake_.resize(static_cast<std::size_t>(parts));
   part_wake_.resize(static_cast<std::size_t>(parts));
+  part_wake_own_.resize(static_cast<std::size_t>(parts));
+  part_wake_body_.resize(static_cast<std::size_t>(parts));
   part_needed_.resize(static_cast<std::size_t>(parts));
   part_targets_.resize(static_cast<std::size_t>(parts));
   // Each part's distinct contactors, in the order its candidates first name them (the order its
@@ -324,6 +333,8 @@ void ContactModel::prepare_parts(int parts) {
       if (adjacency_begin_[t] != adjacency_begin_[t + 1]) targets.push_back({t, ct_.body[t], target_gap_[t]});
     }
     part_wake_[static_cast<std::size_t>(k)].assign(targets.size(), -INFINITY);
+    part_wake_own_[static_cast<std::size_t>(k)].assign(targets.size(), -INFINITY);
+    part_wake_body_[static_cast<std::size_t>(k)].assign(targets.size(), several_bodies);
   }
 }
 
@@ -332,7 +343,7 @@ void ContactModel::add_forces(const State& state, const NodeView& view, double d
   // Without the bound on the moves since the last evaluation, no target may stay asleep.
   if (!chained || !std::isfinite(travel_)) {
     wake_all_ = true;
-    travel_ = 0.0;
+    reset_travel();
   }
   check_skin(view.x, view.y, chained);
   bound_step_ = state.step;
@@ -340,19 +351,44 @@ void ContactModel::add_forces(const State& state, const NodeView& view, double d
   evaluate_checked(view, dt);
 }
 
-void ContactModel::after_update(const State& state, double max_move) {
+void ContactModel::after_update(const State& state, const StepMoves& moves) {
   if (bound_step_ != no_bound && state.step == bound_step_ + 1 && state.x.data() == bound_x_) {
+    const double max_move = moves.max_move;
     moved_ += max_move;
     travel_ += max_move * (1.0 + 1e-12) + travel_margin;
+    // Each body's, from the largest speeds of the blocks of nodes it shares (a little larger than
+    // its own), or the largest move of all where the Stepper gives no blocks. A velocity that is
+    // not finite makes travel_ infinite: every target wakes at the next step.
+    const Index bodies = static_cast<Index>(body_travel_.size());
+    double* travel = body_travel_.data();
+    if (moves.block_speed2 != nullptr && moves.block > 0) {
+      const double* block = moves.block_speed2;
+      const std::size_t size = moves.block;
+      const double dt = moves.dt;
+      for (Index b = 0; b < bodies; ++b) {
+        if (body_node_end_[b] == body_node_begin_[b]) continue;  // no contact nodes
+        double w = 0.0;
+        for (std::size_t k = body_node_begin_[b] / size; k <= (body_node_end_[b] - 1) / size; ++k)
+          w = std::max(w, block[k]);
+        travel[b] += dt * std::sqrt(w) * (1.0 + 1e-12) + travel_margin;
+      }
+    } else {
+      for (Index b = 0; b < bodies; ++b) travel[b] += max_move * (1.0 + 1e-12) + travel_margin;
+    }
     bound_step_ = state.step;
   } else {
     bound_step_ = no_bound;
   }
 }
 
+void ContactModel::reset_travel() {
+  travel_ = 0.0;
+  body_travel_.assign(body_moved_.size(), 0.0);
+}
+
 void ContactModel::evaluate(const NodeView& view, double dt) {
   wake_all_ = true;
-  travel_ = 0.0;
+  reset_travel();
   check_skin(view.x, view.y, false);
   bound_step_ = no_bound;
   evaluate_checked(view, dt);
@@ -412,11 +448,10 @@ void ContactModel::evaluate_checked(const NodeView& view, double dt) {
   const bool timed = parts > 1;
   const bool wake_all = wake_all_;
   const double travel = travel_;
-  // The wakes are floats rounded down, compared with travel rounded up: a target may wake early.
-  float travel_up = static_cast<float>(travel);
-  if (static_cast<double>(travel_up) < travel) travel_up = std::nextafter(travel_up, INFINITY);
-  // A target asleep until travel + d/2, less a margin far above the rounding of d.
-  const double wake_margin = 1e-9 * skin_;
+  const double* body_travel = body_travel_.data();
+  // A target asleep until the travels' sum has grown by d, less a margin far above the rounding of
+  // d and of the sums.
+  const double wake_margin = 2e-9 * skin_;
   std::uint64_t visits = 0;
   // Each part's results (forces on the nodes, potential, late work, history) are added in part
   // order, in an ordered block as soon as the part is done and the one before it has added its
@@ -445,13 +480,18 @@ void ContactModel::evaluate_checked(const NodeView& view, double dt) {
       std::vector<Index>& awake = part_awake_[k];
       std::vector<std::uint8_t>& needed = part_needed_[k];
       float* wake = part_wake_[k].data();
-      // Those not asleep (a branch-free pass: which are asleep follows no pattern).
+      float* wake_own = part_wake_own_[k].data();
+      Index* wake_body = part_wake_body_[k].data();
+      // Those not asleep by 2 travel_ (a branch-free pass: which are asleep follows no pattern),
+      // then by their bodies' travels (asleep by the first means asleep by the second). The wakes
+      // are floats rounded down: a target may wake early. A travel that is not a number wakes it.
       const std::size_t nt = targets.size();
       awake.resize(nt);
       std::size_t na = 0;
+      const double travel2 = 2.0 * travel;
       for (std::size_t j = 0; j < nt; ++j) {
         awake[na] = static_cast<Index>(j);
-        na += static_cast<std::size_t>(wake_all || !(wake[j] > travel_up));
+        na += static_cast<std::size_t>(wake_all || !(travel2 < static_cast<double>(wake[j])));
       }
       awake.resize(na);
       needed.assign(contactors.size(), 0);
@@ -459,9 +499,13 @@ void ContactModel::evaluate_checked(const NodeView& view, double dt) {
       for (std::size_t q = 0; q < na; ++q) {
         const Index j = awake[q];
         const ActiveTarget& target = targets[j];
+        const Index c = wake_body[j];
+        if (!wake_all && c != several_bodies &&
+            body_travel[target.body] + body_travel[c] < static_cast<double>(wake_own[j]))
+          continue;  // asleep by its bodies' travels
         // Skipped too if its candidates are all too far to touch (checked again at every step).
         if (target.gap > body_moved[target.body] + extra + bmax) {
-          wake[j] = -INFINITY;
+          wake[j] = wake_own[j] = -INFINITY;
           continue;
         }
         awake[kept++] = j;
@@ -503,17 +547,26 @@ void ContactModel::evaluate_checked(const NodeView& view, double dt) {
           for (Index h = adjacency_begin_[ahead]; h < adjacency_begin_[ahead + 1]; ++h)
             __builtin_prefetch(&frames[adjacency_[h].slot]);
         }
-        const Index t = targets[awake[j]].triangle;
+        const ActiveTarget& target = targets[awake[j]];
+        const Index t = target.triangle;
         ++visits;
         const double d = evaluate_target(t, frames, view, dt, extra, old, old_end, batch, out, work,
                                          history_out, overflows);
-        float w = -INFINITY;
-        if (d >= 0.0) {
-          const double at = travel + 0.5 * d * (1.0 - 1e-9) - wake_margin;
-          w = static_cast<float>(at);
-          if (static_cast<double>(w) > at) w = std::nextafter(w, -INFINITY);
-        }
-        wake[awake[j]] = w;
+        // The candidates are sorted by body: all of one body if the first and last are.
+        const Index c0 = adjacency_[adjacency_begin_[t]].body,
+                    c1 = adjacency_[adjacency_begin_[t + 1] - 1].body;
+        const Index c = c0 == c1 ? c0 : several_bodies;
+        auto rounded_down = [](double at) {
+          float w = static_cast<float>(at);
+          return static_cast<double>(w) > at ? std::nextafter(w, -INFINITY) : w;
+        };
+        const double reach = d * (1.0 - 1e-9) - wake_margin;
+        const bool far = d >= 0.0;
+        wake[awake[j]] = far ? rounded_down(travel2 + reach) : -INFINITY;
+        wake_own[awake[j]] = far && c != several_bodies
+                                 ? rounded_down(body_travel[target.body] + body_travel[c] + reach)
+                                 : -INFINITY;
+        wake_body[awake[j]] = c;
       }
       flush(batch, view, dt, out, work, history_out);
       if (timed) part_seconds_[k] += std::chrono::duration<double>(clock::now() - start).count();

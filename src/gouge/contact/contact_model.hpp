@@ -106,9 +106,10 @@ class ContactModel final : public ForceContributor {
   // their moves since the last check could exceed its threshold, or has grown by skin/8 since
   // (after_update); the rebuilds happen at exactly the same steps as with a check at every step.
   void add_forces(const State& state, const NodeView& view, double dt) override;
-  // Adds max_move to the bound on the contact nodes' moves since the pairs were built, if this
-  // follows the add_forces call of the step just taken (state.step one more) on the same arrays.
-  void after_update(const State& state, double max_move) override;
+  // Adds moves.max_move to the bound on the contact nodes' moves since the pairs were built, and the
+  // step's moves to the travels of the sleeping targets (travel_, body_travel_), if this follows the
+  // add_forces call of the step just taken (state.step one more) on the same arrays.
+  void after_update(const State& state, const StepMoves& moves) override;
   double potential_energy() const override { return potential_; }
   double dissipated_last_step() const override { return dissipated_; }
 
@@ -247,13 +248,20 @@ class ContactModel final : public ForceContributor {
                          std::vector<ContactPoint>& out, std::vector<double>& work,
                          std::vector<History>& history_out, std::uint64_t& overflows);
   // Targets asleep: a target with no contact, whose points were at least d from every candidate
-  // triangle, cannot touch one before its nodes and the contactors' have moved by d/2 each, i.e.
-  // before the bound on every node's moves, travel_, has grown by d/2. Until then it is not visited
-  // (part_wake_): the contacts, forces and history are those of a visit, bit for bit.
-  // travel_ adds dt |v|max of each step (after_update) with a margin for the rounding of the
-  // positions; after an evaluation without that bound (wake_all_) every target is visited.
+  // triangle, cannot touch one before its nodes and the contactors' have closed in by d. Until
+  // then it is not visited (part_wake_): the contacts, forces and history are those of a visit,
+  // bit for bit. The bounds on the moves since the visit: travel_, the sum of dt |v|max over the
+  // steps (every node), and body_travel_[b], the same sum over the nodes of body b. A
+  // target whose candidates are all of one body c sleeps while body_travel_[its body] +
+  // body_travel_[c] has grown by less than d; one with candidates of several bodies while
+  // 2 travel_ has. Each step adds its moves with a margin for the rounding of the positions
+  // (after_update); after an evaluation without those bounds (wake_all_) every target is visited.
   static constexpr double travel_margin = 1e-14;  // per step (m): far above the positions' rounding
+  static constexpr Index several_bodies = ~Index{0};
   double travel_ = 0.0;
+  std::vector<double> body_travel_;
+  std::vector<Index> body_node_begin_, body_node_end_;  // per body with contact nodes: its nodes
+  void reset_travel();
   bool wake_all_ = true;
   std::uint64_t visits_ = 0;  // targets visited by the narrow phase, all evaluations
 
@@ -296,9 +304,12 @@ class ContactModel final : public ForceContributor {
   std::vector<Index> part_begin_;
   std::vector<PerThread<Index>> part_contactors_;
   std::vector<PerThread<Frame>> part_frames_;
-  // Per part and target of part_targets_: visited again once travel_ reaches this (m, rounded
-  // down; asleep till then).
+  // Per part and target of part_targets_: asleep while 2 travel_ is below part_wake_ and, where
+  // its candidates are all of one body (part_wake_body_; several_bodies: not), while the sum of
+  // its body's and that body's travels is below part_wake_own_ (m, rounded down; see travel_).
   std::vector<PerThread<float>> part_wake_;
+  std::vector<PerThread<float>> part_wake_own_;
+  std::vector<PerThread<Index>> part_wake_body_;
   std::vector<PerThread<Index>> part_awake_;          // per part: its targets awake (part_targets_ index)
   std::vector<PerThread<std::uint8_t>> part_needed_;  // per part and contactor: its frame is needed
   // Per part: its targets that have candidates, in order, with their smallest gap and body (the

@@ -3,11 +3,24 @@
 // velocities v^(n-1/2). One virtual call per step, never per element.
 #pragma once
 
+#include <cstddef>
+
 #include "gouge/element/node_view.hpp"
 
 namespace gouge {
 
 struct State;
+
+// Bounds on the nodes' moves in the step just taken: every node moved at most max_move (m; dt
+// times the largest nodal speed; infinite if a velocity is not finite). Where block_speed2 is not
+// null, the nodes [k block, (k + 1) block) moved at most dt sqrt(block_speed2[k]) (|v|^2 max of
+// the block, m^2/s^2; the Stepper's fast path without damping or sampling gives these).
+struct StepMoves {
+  double max_move = 0.0;
+  double dt = 0.0;
+  const double* block_speed2 = nullptr;
+  std::size_t block = 0;
+};
 
 class ForceContributor {
  public:
@@ -19,9 +32,8 @@ class ForceContributor {
   // Energy dissipated in the last call (J), e.g. frictional work; added to the ledger.
   virtual double dissipated_last_step() const { return 0.0; }
   // Called by Stepper::step after it has updated the positions (state.step is then the new step
-  // count). max_move (m) bounds how far any node moved in that step (dt times the largest nodal
-  // speed; infinite if a velocity is not finite), e.g. to skip a Verlet-skin check.
-  virtual void after_update(const State& /*state*/, double /*max_move*/) {}
+  // count), with bounds on how far the nodes moved in that step, e.g. to skip a Verlet-skin check.
+  virtual void after_update(const State& /*state*/, const StepMoves& /*moves*/) {}
 };
 
 }  // namespace gouge

@@ -483,19 +483,40 @@ void Stepper::step(bool sample) {
       kept[4 * k + 3] = y[i] + dt * vyn;
     }
     if (alpha == 0.0) {
-#pragma omp parallel for simd schedule(simd : static) reduction(max : speed2_max) reduction(+ : speed2_sum) \
+      // By blocks of move_block nodes, with each block's largest speed for the contributors'
+      // bounds (StepMoves).
+      const std::size_t nn = n;
+      const std::size_t blocks = (nn + move_block - 1) / move_block;
+      block_speed2_.resize(blocks);
+      double* block = block_speed2_.data();
+#pragma omp parallel for schedule(static) reduction(max : speed2_max) reduction(+ : speed2_sum) \
     if (n >= parallel_nodes)
-      for (Index i = 0; i < n; ++i) {
-        // The free update of the full loop with zero gravity and no load: f + (m * 0 + 0) = f.
-        const double vxn = (c1 * vx[i] + dt * fx[i] * inv[i]) * c2;
-        const double vyn = (c1 * vy[i] + dt * fy[i] * inv[i]) * c2;
-        const double v2 = vxn * vxn + vyn * vyn;
-        speed2_max = speed2_max > v2 ? speed2_max : v2;
-        speed2_sum += v2;
-        vx[i] = vxn;
-        vy[i] = vyn;
-        x[i] += dt * vxn;
-        y[i] += dt * vyn;
+      for (std::size_t k = 0; k < blocks; ++k) {
+        const std::size_t i0 = k * move_block, len = std::min(nn - i0, move_block);
+        double* bvx = vx + i0;
+        double* bvy = vy + i0;
+        double* bx = x + i0;
+        double* by = y + i0;
+        const double* bfx = fx + i0;
+        const double* bfy = fy + i0;
+        const double* binv = inv + i0;
+        double w = 0.0, sum = 0.0;
+#pragma omp simd reduction(max : w) reduction(+ : sum)
+        for (std::size_t i = 0; i < len; ++i) {
+          // The free update of the full loop with zero gravity and no load: f + (m * 0 + 0) = f.
+          const double vxn = (c1 * bvx[i] + dt * bfx[i] * binv[i]) * c2;
+          const double vyn = (c1 * bvy[i] + dt * bfy[i] * binv[i]) * c2;
+          const double v2 = vxn * vxn + vyn * vyn;
+          w = w > v2 ? w : v2;
+          sum += v2;
+          bvx[i] = vxn;
+          bvy[i] = vyn;
+          bx[i] += dt * vxn;
+          by[i] += dt * vyn;
+        }
+        block[k] = w;
+        speed2_max = speed2_max > w ? speed2_max : w;
+        speed2_sum += sum;
       }
     } else {
       const double* free_mass = free_mass_.data();
@@ -524,6 +545,11 @@ void Stepper::step(bool sample) {
       vy[i] = kept[4 * k + 1];
       x[i] = kept[4 * k + 2];
       y[i] = kept[4 * k + 3];
+      if (alpha == 0.0) {  // their speeds in their blocks' bounds
+        const double v2 = kept[4 * k] * kept[4 * k] + kept[4 * k + 1] * kept[4 * k + 1];
+        double& b = block_speed2_[i / move_block];
+        b = b > v2 ? b : v2;
+      }
     }
   } else {
 #pragma omp parallel for schedule(static) \
@@ -590,8 +616,14 @@ void Stepper::step(bool sample) {
   state_.time += dt;
   // Every node moved by dt v^{n+1/2} in this step: dt |v|max bounds the moves (infinite if a
   // velocity is not finite, so that a contributor falls back to its exact check).
-  const double max_move = std::isfinite(speed2_sum) ? dt * std::sqrt(speed2_max) : INFINITY;
-  for (ForceContributor* c : contributors_) c->after_update(state_, max_move);
+  StepMoves moves;
+  moves.max_move = std::isfinite(speed2_sum) ? dt * std::sqrt(speed2_max) : INFINITY;
+  moves.dt = dt;
+  if (gx == 0.0 && gy == 0.0 && !sample && alpha == 0.0) {
+    moves.block_speed2 = block_speed2_.data();
+    moves.block = move_block;
+  }
+  for (ForceContributor* c : contributors_) c->after_update(state_, moves);
   mark(StepTimings::after_update);
   if (timing_) {
     ++timings_.steps;

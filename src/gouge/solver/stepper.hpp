@@ -147,6 +147,8 @@ class Stepper {
   std::vector<std::uint8_t> fixed_;      // bit 0: x prescribed, bit 1: y prescribed
   std::vector<Index> special_nodes_;     // ascending: constrained or loaded (fast integration path)
   std::vector<double> special_values_;   // their v^{n+1/2} and x^{n+1} in the fast path
+  static constexpr std::size_t move_block = 64;
+  std::vector<double> block_speed2_;     // fast path without damping: |v^{n+1/2}|^2 max per move_block nodes
   std::vector<double> free_mass_;        // nodal mass, 0 at the special nodes (damped fast path)
   std::vector<double> vx_set_, vy_set_;  // prescribed values
   std::vector<double> rx_, ry_;          // reactions of the last step at constrained nodes

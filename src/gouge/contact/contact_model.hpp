@@ -19,8 +19,9 @@
 //     A E_p lambda_min t along the outward unit normal of C's edge opposite the smallest lambda,
 //     friction per friction_update() with the history of the (T, edge, point, contactor body).
 //     A target with no contact, whose points were at least d from every candidate triangle, is
-//     not visited again until the bound on every node's moves since then reaches d/2 (asleep): it
-//     cannot touch a candidate before that, so the results are those of visiting it every step.
+//     not visited again until the bounds on the moves since then (of every node, or of its body's
+//     and its candidates' body's nodes) let the two sides close in by d (asleep): it cannot touch
+//     a candidate before that, so the results are those of visiting it every step.
 //  3. The force F on the point goes to the target edge's nodes with weights (1 - s, s) and -F to
 //     C's nodes with weights lambda_i: linear and angular momentum are conserved exactly.
 // Forces are computed in parallel (OpenMP, per-thread buffers in target order) and added to the
@@ -221,7 +222,6 @@ class ContactModel final : public ForceContributor {
   std::uint64_t bound_step_ = no_bound;
   const double* bound_x_ = nullptr;
   std::uint64_t skin_checks_ = 0;
-  // old: the thread's position in history_ (advanced past this target's entries); old_end: its end.
   // The contacts the narrow phase finds, computed four at a time in the lanes of a vector, in the
   // order found: what evaluate_target knows of each (its point, the contactor triangle and its
   // coordinates, the edges and history of the friction), then flush() computes the forces with
@@ -240,6 +240,7 @@ class ContactModel final : public ForceContributor {
   };
   void flush(Batch& batch, const NodeView& view, double dt, std::vector<ContactPoint>& out,
              std::vector<double>& work, std::vector<History>& history_out) const;
+  // old: the thread's position in history_ (advanced past this target's entries); old_end: its end.
   // extra: the growth of the bound on the moves since the last reading of the nodes, plus a margin.
   // Returns a lower bound on the distance of the target's points from every candidate triangle
   // (m), or -1 if a point is inside one (a contact).

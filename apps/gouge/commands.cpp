@@ -237,6 +237,13 @@ int command_run(const RunOptions& o) {
     rows = cp.rows;
     snapshots = cp.snapshots;
     logger()->info("resumed from step {} (t = {:.6g} s, {} records)", state.step, state.time, rows);
+    if (c->finished(state)) {
+      logger()->warn(
+          "the run in '{}' had already finished (phase '{}' at t = {:.6g} s): nothing is left to step. A "
+          "finished run is not extended by a longer duration in its config.toml; run the case again, or "
+          "resume from a checkpoint written before the end (Ctrl-C writes one)",
+          dir.string(), c->phase(state), state.time);
+    }
   }
   c->start(stepper, state);
 

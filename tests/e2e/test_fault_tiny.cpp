@@ -3,7 +3,7 @@
 // P x length x thickness after relaxation, the top bar shears at V exactly, the bottom bar keeps
 // P), every recorded dataset is present with one length and readable by h5py, a snapshot is
 // readable by meshio, and a run killed after a checkpoint and resumed gives the same time series,
-// bit for bit, as an uninterrupted run.
+// bit for bit, as an uninterrupted run (and, resumed once more after it finished, steps nothing).
 #include <gtest/gtest.h>
 #include <signal.h>
 #include <sys/wait.h>
@@ -154,22 +154,35 @@ TEST(FaultTiny, KilledAndResumedRunIsBitIdentical) {
   }
   ASSERT_TRUE(killed) << "the run finished before it could be interrupted";
   ASSERT_EQ(run("run --resume " + d.string() + " --threads 1"), 0);
-  const H5File a = H5File::open_read((reference_run() / "timeseries.h5").string());
-  const H5File b = H5File::open_read((d / "timeseries.h5").string());
-  std::size_t compared = 0;
-  for (const std::string& name : a.dataset_names()) {
-    if (name.front() == '_') continue;
-    const auto x = read_double_array(a, name);
-    const auto y = read_double_array(b, name);
-    ASSERT_EQ(x.dims, y.dims) << name;
-    for (std::size_t i = 0; i < x.data.size(); ++i) {
-      ASSERT_EQ(x.data[i], y.data[i]) << name << " element " << i;
+  std::size_t rows = 0;
+  {
+    const H5File a = H5File::open_read((reference_run() / "timeseries.h5").string());
+    const H5File b = H5File::open_read((d / "timeseries.h5").string());
+    std::size_t compared = 0;
+    for (const std::string& name : a.dataset_names()) {
+      if (name.front() == '_') continue;
+      const auto x = read_double_array(a, name);
+      const auto y = read_double_array(b, name);
+      ASSERT_EQ(x.dims, y.dims) << name;
+      for (std::size_t i = 0; i < x.data.size(); ++i) {
+        ASSERT_EQ(x.data[i], y.data[i]) << name << " element " << i;
+      }
+      ++compared;
     }
-    ++compared;
+    std::printf("compared %zu datasets of %zu rows bit for bit\n", compared,
+                read_double_array(a, "time").data.size());
+    EXPECT_GT(compared, 20u);
+    rows = read_double_array(b, "time").data.size();
   }
-  std::printf("compared %zu datasets of %zu rows bit for bit\n", compared,
-              read_double_array(a, "time").data.size());
-  EXPECT_GT(compared, 20u);
+
+  // Resumed again, from the checkpoint written at its end: nothing is stepped, and the log says
+  // why (a longer duration written into its config.toml would not extend it).
+  ASSERT_EQ(run("run --resume " + d.string() + " --threads 1"), 0);
+  std::ifstream log(d / "log.txt");
+  std::stringstream text;
+  text << log.rdbuf();
+  EXPECT_NE(text.str().find("had already finished"), std::string::npos);
+  EXPECT_EQ(read_double_array(H5File::open_read((d / "timeseries.h5").string()), "time").data.size(), rows);
   fs::remove_all(d);
 }
 

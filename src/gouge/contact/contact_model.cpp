@@ -33,6 +33,13 @@ v4d sqrt4(v4d v) {
 #endif
 }
 
+// The largest float not above v (the gaps and wakes are stored as floats and must not exceed
+// the distances they stand for).
+float float_below(double v) {
+  const float f = static_cast<float>(v);
+  return static_cast<double>(f) > v ? std::nextafter(f, -INFINITY) : f;
+}
+
 constexpr int max_points_per_triangle = 3 * 16;
 // Loops shorter than this run on one thread (a parallel region costs more than they do).
 constexpr Index parallel_threshold = 2048;
@@ -200,10 +207,7 @@ float ContactModel::role_gap(Index target, Index contactor) const {
   }
   if (!(nearest < reach)) return -1.0f;
   // Rounded down, so that the gap never exceeds the distance.
-  const double gap = std::sqrt(nearest);
-  float g = static_cast<float>(gap);
-  if (static_cast<double>(g) > gap) g = std::nextafter(g, 0.0f);
-  return g;
+  return float_below(std::sqrt(nearest));
 }
 
 void ContactModel::build_adjacency() {
@@ -556,15 +560,11 @@ void ContactModel::evaluate_checked(const NodeView& view, double dt) {
         const Index c0 = adjacency_[adjacency_begin_[t]].body,
                     c1 = adjacency_[adjacency_begin_[t + 1] - 1].body;
         const Index c = c0 == c1 ? c0 : several_bodies;
-        auto rounded_down = [](double at) {
-          float w = static_cast<float>(at);
-          return static_cast<double>(w) > at ? std::nextafter(w, -INFINITY) : w;
-        };
         const double reach = d * (1.0 - 1e-9) - wake_margin;
         const bool far = d >= 0.0;
-        wake[awake[j]] = far ? rounded_down(travel2 + reach) : -INFINITY;
+        wake[awake[j]] = far ? float_below(travel2 + reach) : -INFINITY;
         wake_own[awake[j]] = far && c != several_bodies
-                                 ? rounded_down(body_travel[target.body] + body_travel[c] + reach)
+                                 ? float_below(body_travel[target.body] + body_travel[c] + reach)
                                  : -INFINITY;
         wake_body[awake[j]] = c;
       }

@@ -228,8 +228,11 @@ int command_run(const RunOptions& o) {
   if (resume) {
     Checkpoint cp = read_checkpoint(checkpoint_path.string());
     if (cp.model_hash != hash) {
-      fail("checkpoint '{}' belongs to another model (hash {} != {}): the configuration or gouge changed",
-           checkpoint_path.string(), cp.model_hash, hash);
+      fail(
+          "checkpoint '{}' belongs to another model (hash {} != {}): the configuration or gouge changed (a "
+          "fault_gouge run begun before 2026-12-18 numbers its plates as Gmsh does: add plate_order = "
+          "\"gmsh\" to [model] in its config.toml)",
+          checkpoint_path.string(), cp.model_hash, hash);
     }
     state = std::move(cp.state);
     stepper.restore(cp.stepper);

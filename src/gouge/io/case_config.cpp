@@ -86,6 +86,9 @@ FaultGougeParams read_fault_gouge(Config& config) {
   g.far_element = m.get_double("far_element", g.far_element, Range::positive(), "m");
   g.refine_distance = m.get_double("refine_distance", g.refine_distance, Range::positive(), "m");
   g.thickness = m.get_double("thickness", g.thickness, Range::positive(), "m");
+  g.plate_order = m.get_string("plate_order", "curve", {"curve", "gmsh"}) == "gmsh"
+                      ? FaultGougeGeometry::PlateOrder::gmsh
+                      : FaultGougeGeometry::PlateOrder::curve;
 
   const FaultGougeMaterials paper = FaultGougeMaterials::paper();
   p.materials.grain = read_material(config, "grain", paper.grain);

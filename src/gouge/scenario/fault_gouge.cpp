@@ -7,6 +7,7 @@
 
 #include "gouge/core/error.hpp"
 #include "gouge/core/rng.hpp"
+#include "gouge/mesh/curve_order.hpp"
 #include "gouge/mesh/generators.hpp"
 #include "gouge/mesh/gmsh_polygon.hpp"
 
@@ -183,8 +184,13 @@ FaultGougeModel build_fault_gouge(const FaultGougeGeometry& g, const FaultGougeM
                                        rectangle_tri3(g.plate_width, g.bar_height, bar_nx, bar_ny),
                                        {0.0, -g.plate_height - g.bar_height});
   opts.embedded_points = bottom_points;
-  out.bottom_plate = model.mesh.add_body("bottom_plate", BodyKind::plate, plate_mat,
-                                         mesh_arc_polygon_tri6(plate_polygon(g, teeth, 0.0, true), opts));
+  // Each plate's elements and nodes along a Hilbert curve (curve) or in Gmsh's numbering.
+  auto plate_mesh = [&](double y, bool bottom) {
+    BodyMesh m = mesh_arc_polygon_tri6(plate_polygon(g, teeth, y, bottom), opts);
+    if (g.plate_order == FaultGougeGeometry::PlateOrder::curve) order_along_curve(m);
+    return m;
+  };
+  out.bottom_plate = model.mesh.add_body("bottom_plate", BodyKind::plate, plate_mat, plate_mesh(0.0, true));
 
   // Grains: bidisperse, equal numbers (one more small grain when the count is odd), shuffled.
   const int n = g.rows * g.columns;
@@ -219,8 +225,7 @@ FaultGougeModel build_fault_gouge(const FaultGougeGeometry& g, const FaultGougeM
 
   // Top plate and bar.
   opts.embedded_points = top_points;
-  out.top_plate = model.mesh.add_body("top_plate", BodyKind::plate, plate_mat,
-                                      mesh_arc_polygon_tri6(plate_polygon(g, teeth, out.gap, false), opts));
+  out.top_plate = model.mesh.add_body("top_plate", BodyKind::plate, plate_mat, plate_mesh(out.gap, false));
   out.top_bar = model.mesh.add_body("top_bar", BodyKind::bar, bar_mat,
                                     rectangle_tri3(g.plate_width, g.bar_height, bar_nx, bar_ny),
                                     {0.0, out.gap + g.plate_height});

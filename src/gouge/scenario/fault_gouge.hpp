@@ -48,6 +48,12 @@ struct FaultGougeGeometry {
   double far_element = 10e-3;      // plate element size far from the face
   double refine_distance = 10e-3;  // distance from the face over which the plate coarsens
   double thickness = 1e-3;         // out of plane
+  // Numbering of each plate's nodes and elements (docs/performance.md, "Plates along a
+  // space-filling curve"): curve, along a Hilbert curve (mesh/curve_order.hpp); gmsh, Gmsh's own
+  // numbering, as gouge had it before 2026-12-18 (whose checkpoints need it). Memory order only: the
+  // same mesh either way, results that agree to rounding (not bit for bit).
+  enum class PlateOrder : std::uint8_t { curve, gmsh };
+  PlateOrder plate_order = PlateOrder::curve;
 };
 
 struct FaultGougeMaterials {

@@ -22,7 +22,22 @@
 // Run: build/release/bench/step [--presets=paper,mini] [--steps=N] [--cache=DIR] [--fresh]
 //      [--set=KEY=VALUE ...] (configuration overrides after the shortened protocol's, e.g.
 //      --set=contact.skin=1.5e-5; a state prepared with overrides is not written to the cache)
-//      plus Google Benchmark flags (--benchmark_repetitions=3 ...).
+//      [--from-gmsh-order] plus Google Benchmark flags (--benchmark_repetitions=3 ...).
+// A preset may carry overrides of its own, "PRESET@KEY=VALUE@KEY=VALUE":
+// --presets=paper,paper@model.plate_order=gmsh
+// --benchmark_repetitions=8 --benchmark_enable_random_interleaving=true times two variants in one
+// process, their repetitions interleaved, so that a shared host's slow and fast phases fall on both.
+// --rounds=N [--threads=1,2] does that without Google Benchmark: in each of N rounds every preset
+// runs 3 x --steps steps at each thread count, in an order that rotates from round to round; each
+// run's time is divided by the first preset's in the same round and thread count, and the medians of
+// those ratios are printed (the host's phase, which changes within seconds here, cancels in them).
+// --from-gmsh-order: the cached checkpoint was written by the same configuration with
+// model.plate_order = gmsh (the plates' numbering before 2026-12-18, e.g. the dense states of
+// docs/performance.md); its positions, velocities, constraint state and protocol phase are carried
+// over to this model's numbering by the nodes' bodies and reference positions, and the contact pairs
+// and friction history start empty (rebuilt at the first step). Compare the two numberings with
+// --from-gmsh-order on both (--set=model.plate_order=gmsh, or a preset entry with it, for the old one),
+// so that both start from the same carried state.
 #include <benchmark/benchmark.h>
 #include <omp.h>
 #include <sys/resource.h>
@@ -35,11 +50,14 @@
 #include <map>
 #include <memory>
 #include <string>
+#include <tuple>
+#include <utility>
 #include <vector>
 
 #include <fmt/format.h>
 
 #include "gouge/contact/contact_model.hpp"
+#include "gouge/core/error.hpp"
 #include "gouge/core/log.hpp"
 #include "gouge/io/case_config.hpp"
 #include "gouge/io/checkpoint.hpp"
@@ -91,8 +109,59 @@ struct Prepared {
   std::size_t elements() const { return c->model.cst.size() + c->model.composite.size(); }
 };
 
+// The checkpoint `cp` of `from` (same bodies, another storage order) as one of `to`: nodes matched by
+// their reference positions; the contact pairs and friction history are dropped.
+void carry_checkpoint(Checkpoint& cp, const Model& from, const Model& to) {
+  const Mesh &a = from.mesh, &b = to.mesh;
+  if (a.node_count() != b.node_count() || a.bodies.size() != b.bodies.size())
+    fail("--from-gmsh-order: the models differ ({} and {} nodes)", a.node_count(), b.node_count());
+  // Nodes are matched by (body, x, y): bodies by name, since the bars share their faces' positions
+  // with the plates.
+  std::vector<Index> body_of(b.bodies.size());  // body of `from` with the name of body k of `to`
+  for (std::size_t k = 0; k < b.bodies.size(); ++k) body_of[k] = a.body_index(b.bodies[k].name);
+  auto key_a = [&](Index u) { return std::tuple(a.node_body[u], a.x0[u], a.y0[u]); };
+  auto key_b = [&](Index w) { return std::tuple(body_of[b.node_body[w]], b.x0[w], b.y0[w]); };
+  std::vector<Index> by_position(a.node_count());
+  for (Index v = 0; v < a.node_count(); ++v) by_position[v] = v;
+  std::sort(by_position.begin(), by_position.end(), [&](Index u, Index v) { return key_a(u) < key_a(v); });
+  std::vector<Index> old_of(b.node_count());  // node of `from` at node v's place in `to`
+  std::vector<char> taken(a.node_count(), 0);
+  for (Index v = 0; v < b.node_count(); ++v) {
+    const auto it = std::lower_bound(by_position.begin(), by_position.end(), v,
+                                     [&](Index u, Index w) { return key_a(u) < key_b(w); });
+    if (it == by_position.end() || key_a(*it) != key_b(v) || taken[*it])
+      fail("--from-gmsh-order: node {} at ({}, {}) has no node of its own in the checkpoint's model", v,
+           b.x0[v], b.y0[v]);
+    taken[*it] = 1;
+    old_of[v] = *it;
+  }
+  auto permute = [&](std::vector<double>& values, const char* what) {
+    if (values.size() != old_of.size())
+      fail("--from-gmsh-order: '{}' has {} values, not one per node ({})", what, values.size(),
+           old_of.size());
+    std::vector<double> out(values.size());
+    for (std::size_t v = 0; v < out.size(); ++v) out[v] = values[old_of[v]];
+    values = std::move(out);
+  };
+  permute(cp.state.x, "x");
+  permute(cp.state.y, "y");
+  permute(cp.state.vx, "vx");
+  permute(cp.state.vy, "vy");
+  for (const char* name : {"stepper_vx_set", "stepper_vy_set", "stepper_rx", "stepper_ry",
+                           "stepper_composite_held_fx", "stepper_composite_held_fy"}) {
+    const auto it = cp.stepper.doubles.find(name);
+    if (it != cp.stepper.doubles.end()) permute(it->second, name);
+  }
+  cp.case_state.ints["contact_built"] = {0};
+  cp.case_state.ints["contact_pairs"].clear();
+  for (const char* name : {"contact_history_point", "contact_history_body", "contact_history_edge"})
+    cp.case_state.ints[name].clear();
+  cp.case_state.doubles["contact_history_slip"].clear();
+  cp.case_state.doubles.erase("contact_pending_dissipation");
+}
+
 std::unique_ptr<Prepared> prepare(const std::string& preset, const fs::path& cache_dir, bool fresh,
-                                  const std::vector<std::string>& overrides) {
+                                  const std::vector<std::string>& overrides, bool from_gmsh_order) {
   auto p = std::make_unique<Prepared>();
   p->preset = preset;
   const auto t0 = clock_type::now();
@@ -106,7 +175,21 @@ std::unique_ptr<Prepared> prepare(const std::string& preset, const fs::path& cac
   p->stepper->set_composite_every(c.composite_every);
   const fs::path cache = cache_dir / (preset + ".h5");
   const std::string hash = model_hash(c.model);
-  if (!fresh && fs::exists(cache)) {
+  if (from_gmsh_order) {
+    if (!fs::exists(cache)) fail("--from-gmsh-order: no checkpoint at '{}'", cache.string());
+    Config gmsh_config = config;
+    gmsh_config.apply_override("model.plate_order=gmsh");
+    const std::unique_ptr<Case> gmsh_case = build_case(gmsh_config);
+    Checkpoint cp = read_checkpoint(cache.string());
+    if (cp.model_hash != model_hash(gmsh_case->model))
+      fail("--from-gmsh-order: '{}' was not written by this configuration with model.plate_order = gmsh",
+           cache.string());
+    carry_checkpoint(cp, gmsh_case->model, c.model);
+    p->state = std::move(cp.state);
+    p->stepper->restore(cp.stepper);
+    c.restore(cp.case_state);
+    p->from_cache = true;
+  } else if (!fresh && fs::exists(cache)) {
     Checkpoint cp = read_checkpoint(cache.string());
     if (cp.model_hash == hash) {
       p->state = std::move(cp.state);
@@ -213,7 +296,10 @@ double recording_ms(Prepared& p) {
 
 std::map<std::string, std::unique_ptr<Prepared>> prepared;
 
-void bm_step(benchmark::State& bs, Prepared* p, int threads, std::uint64_t steps) {
+// Times `steps` steps once per call of the function that `loop` is given (after a warm-up), and
+// returns the result with the phase split. `loop` calls it as often as its driver wants.
+template <typename Loop>
+Result timed(Prepared* p, int threads, std::uint64_t steps, Loop&& loop) {
   omp_set_num_threads(threads);
   Case& c = *p->c;
   Stepper& s = *p->stepper;
@@ -229,17 +315,17 @@ void bm_step(benchmark::State& bs, Prepared* p, int threads, std::uint64_t steps
   const std::uint64_t visits0 = p->contact->target_visits();
   std::uint64_t done = 0;
   double elapsed = 0.0;
-  for (auto _ : bs) {
+  loop([&] {
     const auto t0 = clock_type::now();
     for (std::uint64_t i = 0; i < steps; ++i) {
       c.before_step(s, p->state);
       s.step(false);
     }
     const double t = seconds_since(t0);
-    bs.SetIterationTime(t);
     elapsed += t;
     done += steps;
-  }
+    return t;
+  });
   s.set_timing(false);
   Result r;
   r.preset = p->preset;
@@ -256,13 +342,62 @@ void bm_step(benchmark::State& bs, Prepared* p, int threads, std::uint64_t steps
   r.points = static_cast<double>(p->contact->active_point_count());
   r.pairs = static_cast<double>(p->contact->pair_count());
   r.candidates = static_cast<double>(p->contact->candidate_count());
+  return r;
+}
+
+void bm_step(benchmark::State& bs, Prepared* p, int threads, std::uint64_t steps) {
+  const Result r = timed(p, threads, steps, [&](auto&& one) {
+    for (auto _ : bs) bs.SetIterationTime(one());
+  });
   results.push_back(r);
   const double per_s = 1e3 / r.ms_per_step;
   bs.counters["ms_per_step"] = r.ms_per_step;
   bs.counters["element_steps_per_s"] = r.elements * per_s;
   bs.counters["contact_steps_per_s"] = per_s;
   bs.counters["points"] = r.points;
-  bs.counters["rebuilds_per_1000"] = 1e3 * static_cast<double>(r.rebuilds) / static_cast<double>(done);
+  bs.counters["rebuilds_per_1000"] = 1e3 * static_cast<double>(r.rebuilds) / static_cast<double>(r.steps);
+}
+
+// --rounds=N: every preset (and variant) at each thread count once per round, in an order that
+// rotates from round to round; then each run's time divided by that of the first preset's run in the
+// same round at the same thread count (the host's phase cancels in that ratio), with the medians.
+void run_rounds(const std::vector<std::string>& presets, const std::vector<int>& threads_list, int rounds,
+                const std::map<std::string, std::uint64_t>& steps_of) {
+  std::map<std::pair<std::string, int>, std::vector<double>> ms, ratio;
+  for (int round = 0; round < rounds; ++round) {
+    for (int threads : threads_list) {
+      std::map<std::string, double> this_round;
+      for (std::size_t q = 0; q < presets.size(); ++q) {
+        const std::string& name = presets[(q + static_cast<std::size_t>(round)) % presets.size()];
+        results.push_back(timed(prepared[name].get(), threads, steps_of.at(name), [](auto&& one) {
+          for (int i = 0; i < 3; ++i) one();
+        }));
+        this_round[name] = results.back().ms_per_step;
+        std::printf("round %d: %s, %d threads: %.3f ms/step\n", round + 1, name.c_str(), threads,
+                    results.back().ms_per_step);
+        std::fflush(stdout);
+      }
+      for (const auto& [name, t] : this_round) {
+        ms[{name, threads}].push_back(t);
+        ratio[{name, threads}].push_back(t / this_round.at(presets.front()));
+      }
+    }
+  }
+  auto median = [](std::vector<double> v) {
+    std::sort(v.begin(), v.end());
+    return v.size() % 2 ? v[v.size() / 2] : 0.5 * (v[v.size() / 2 - 1] + v[v.size() / 2]);
+  };
+  std::printf("\n%d rounds, medians; ratio: to %s in the same round\n", rounds, presets.front().c_str());
+  for (int threads : threads_list) {
+    for (const std::string& name : presets) {
+      const auto& r = ratio[{name, threads}];
+      std::printf("%-40s %d threads: %.3f ms/step (%.3f to %.3f), ratio %.3f (%.3f to %.3f)\n", name.c_str(),
+                  threads, median(ms[{name, threads}]),
+                  *std::min_element(ms[{name, threads}].begin(), ms[{name, threads}].end()),
+                  *std::max_element(ms[{name, threads}].begin(), ms[{name, threads}].end()), median(r),
+                  *std::min_element(r.begin(), r.end()), *std::max_element(r.begin(), r.end()));
+    }
+  }
 }
 
 void print_tables() {
@@ -322,7 +457,9 @@ void print_tables() {
 int main(int argc, char** argv) {
   std::vector<std::string> presets = {"paper", "mini"};
   fs::path cache = fs::path(argv[0]).parent_path() / "step_cache";
-  bool fresh = false;
+  bool fresh = false, from_gmsh_order = false;
+  int rounds = 0;
+  std::vector<int> threads_list = {1, 2};
   std::uint64_t paper_steps = 200, mini_steps = 1000, steps_override = 0;
   std::vector<std::string> overrides;
   std::vector<char*> rest = {argv[0]};
@@ -342,6 +479,20 @@ int main(int argc, char** argv) {
       overrides.push_back(a.substr(6));
     } else if (a == "--fresh") {
       fresh = true;
+    } else if (a == "--from-gmsh-order") {
+      from_gmsh_order = true;
+    } else if (a.rfind("--rounds=", 0) == 0) {
+      rounds = std::stoi(a.substr(9));
+      if (rounds < 1) fail("--rounds={}: must be at least 1", rounds);
+    } else if (a.rfind("--threads=", 0) == 0) {
+      threads_list.clear();
+      const std::string list = a.substr(10);
+      for (std::size_t pos = 0; pos <= list.size();) {
+        const std::size_t comma = std::min(list.find(',', pos), list.size());
+        if (comma > pos) threads_list.push_back(std::stoi(list.substr(pos, comma - pos)));
+        pos = comma + 1;
+      }
+      if (threads_list.empty()) fail("--threads='{}': give a list such as 1,2", list);
     } else if (a.rfind("--steps=", 0) == 0) {
       steps_override = std::stoull(a.substr(8));
     } else {
@@ -353,14 +504,32 @@ int main(int argc, char** argv) {
     std::printf("preparing %s ...\n", preset.c_str());
     std::fflush(stdout);
     omp_set_num_threads(1);  // the machine may be shared: one thread cannot be held up by another's
-    prepared[preset] = prepare(preset, cache, fresh, overrides);
+    // "paper@model.plate_order=gmsh@...": the preset with overrides of its own, named by the whole entry.
+    std::vector<std::string> own = overrides;
+    const std::size_t at = preset.find('@');
+    for (std::size_t pos = at; pos != std::string::npos && pos < preset.size();) {
+      const std::size_t next = preset.find('@', pos + 1);
+      own.push_back(preset.substr(pos + 1, next == std::string::npos ? std::string::npos : next - pos - 1));
+      pos = next;
+    }
+    prepared[preset] = prepare(preset.substr(0, at), cache, fresh, own, from_gmsh_order);
+    prepared[preset]->preset = preset;
+  }
+  std::map<std::string, std::uint64_t> steps_of;
+  for (const std::string& preset : presets) {
+    steps_of[preset] = steps_override                                  ? steps_override
+                       : preset.substr(0, preset.find('@')) == "paper" ? paper_steps
+                                                                       : mini_steps;
+  }
+  if (rounds > 0) {
+    run_rounds(presets, threads_list, rounds, steps_of);
+    print_tables();
+    return 0;
   }
   for (const std::string& preset : presets) {
     Prepared* p = prepared[preset].get();
-    const std::uint64_t steps = steps_override      ? steps_override
-                                : preset == "paper" ? paper_steps
-                                                    : mini_steps;
-    for (int threads : {1, 2}) {
+    const std::uint64_t steps = steps_of[preset];
+    for (int threads : threads_list) {
       benchmark::RegisterBenchmark(
           fmt::format("step/{}/threads:{}", preset, threads).c_str(),
           [p, threads, steps](benchmark::State& bs) { bm_step(bs, p, threads, steps); })

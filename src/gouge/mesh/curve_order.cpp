@@ -87,6 +87,8 @@ std::vector<Element> elements_along_curve(const std::vector<Element>& elements,
 }  // namespace
 
 void order_along_curve(BodyMesh& body) {
+  if (body.nodes.size() >= std::numeric_limits<Index>::max())
+    fail("order_along_curve: {} nodes exceed the 32-bit index range", body.nodes.size());
   body.tri3 = elements_along_curve(body.tri3, body.nodes);
   body.tri6 = elements_along_curve(body.tri6, body.nodes);
 

@@ -454,6 +454,19 @@ void print_tables() {
 
 }  // namespace
 
+// A count given on the command line: a whole number >= 1, else an error naming the option.
+int whole_number(const std::string& text, const char* option) {
+  std::size_t used = 0;
+  int v = 0;
+  try {
+    v = std::stoi(text, &used);
+  } catch (const std::exception&) {
+    used = 0;
+  }
+  if (used == 0 || used != text.size() || v < 1) fail("{}: '{}' is not a whole number >= 1", option, text);
+  return v;
+}
+
 int main(int argc, char** argv) {
   std::vector<std::string> presets = {"paper", "mini"};
   fs::path cache = fs::path(argv[0]).parent_path() / "step_cache";
@@ -482,14 +495,13 @@ int main(int argc, char** argv) {
     } else if (a == "--from-gmsh-order") {
       from_gmsh_order = true;
     } else if (a.rfind("--rounds=", 0) == 0) {
-      rounds = std::stoi(a.substr(9));
-      if (rounds < 1) fail("--rounds={}: must be at least 1", rounds);
+      rounds = whole_number(a.substr(9), "--rounds");
     } else if (a.rfind("--threads=", 0) == 0) {
       threads_list.clear();
       const std::string list = a.substr(10);
       for (std::size_t pos = 0; pos <= list.size();) {
         const std::size_t comma = std::min(list.find(',', pos), list.size());
-        if (comma > pos) threads_list.push_back(std::stoi(list.substr(pos, comma - pos)));
+        if (comma > pos) threads_list.push_back(whole_number(list.substr(pos, comma - pos), "--threads"));
         pos = comma + 1;
       }
       if (threads_list.empty()) fail("--threads='{}': give a list such as 1,2", list);

@@ -454,6 +454,17 @@ void print_tables() {
 
 }  // namespace
 
+// The non-empty items of a comma-separated list.
+std::vector<std::string> comma_list(const std::string& list) {
+  std::vector<std::string> items;
+  for (std::size_t pos = 0; pos <= list.size();) {
+    const std::size_t comma = std::min(list.find(',', pos), list.size());
+    if (comma > pos) items.push_back(list.substr(pos, comma - pos));
+    pos = comma + 1;
+  }
+  return items;
+}
+
 // A count given on the command line: a whole number >= 1, else an error naming the option.
 int whole_number(const std::string& text, const char* option) {
   std::size_t used = 0;
@@ -479,13 +490,7 @@ int main(int argc, char** argv) {
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     if (a.rfind("--presets=", 0) == 0) {
-      presets.clear();
-      std::string list = a.substr(10);
-      for (std::size_t pos = 0; pos <= list.size();) {
-        const std::size_t comma = std::min(list.find(',', pos), list.size());
-        if (comma > pos) presets.push_back(list.substr(pos, comma - pos));
-        pos = comma + 1;
-      }
+      presets = comma_list(a.substr(10));
     } else if (a.rfind("--cache=", 0) == 0) {
       cache = a.substr(8);
     } else if (a.rfind("--set=", 0) == 0) {
@@ -498,13 +503,9 @@ int main(int argc, char** argv) {
       rounds = whole_number(a.substr(9), "--rounds");
     } else if (a.rfind("--threads=", 0) == 0) {
       threads_list.clear();
-      const std::string list = a.substr(10);
-      for (std::size_t pos = 0; pos <= list.size();) {
-        const std::size_t comma = std::min(list.find(',', pos), list.size());
-        if (comma > pos) threads_list.push_back(whole_number(list.substr(pos, comma - pos), "--threads"));
-        pos = comma + 1;
-      }
-      if (threads_list.empty()) fail("--threads='{}': give a list such as 1,2", list);
+      for (const std::string& t : comma_list(a.substr(10)))
+        threads_list.push_back(whole_number(t, "--threads"));
+      if (threads_list.empty()) fail("--threads='{}': give a list such as 1,2", a.substr(10));
     } else if (a.rfind("--steps=", 0) == 0) {
       steps_override = std::stoull(a.substr(8));
     } else {

@@ -75,8 +75,9 @@ Json analyse_one(const std::string& dir, const AnalyzeOptions& o) {
     config.apply_override(s);
   }
   if (o.from) config.apply_override(fmt::format("analysis.from={:.17g}", *o.from));
+  if (o.until) config.apply_override(fmt::format("analysis.until={:.17g}", *o.until));
   const AnalysisParams params = read_analysis_params(config);
-  const RunData run = read_run(dir, params.from, params.friction);
+  const RunData run = read_run(dir, params.from, params.friction, params.until);
   for (const std::string& w : run.warnings) logger()->warn("{}: {}", dir, w);
   const RunAnalysis r = analyse_run(run, params);
 

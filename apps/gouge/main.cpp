@@ -49,12 +49,14 @@ int main(int argc, char** argv) {
       ->check(CLI::Range(1, 1024));
 
   gouge::AnalyzeOptions analyze_opts;
-  double analyze_from = 0.0;
+  double analyze_from = 0.0, analyze_until = 0.0;
   auto* analyze = app.add_subcommand("analyze", "Analyse runs: seismic moment, slip events, statistics");
   analyze->add_option("run_dirs", analyze_opts.run_dirs, "run directories, or a directory of runs (a sweep)")
       ->required();
   auto* analyze_from_opt = analyze->add_option(
       "--from", analyze_from, "start of the analysed window, in seconds of shear (default 3)");
+  auto* analyze_until_opt = analyze->add_option(
+      "--until", analyze_until, "end of the analysed window, in seconds of shear (default: the last record)");
   analyze
       ->add_option("--set", analyze_opts.overrides,
                    "override an analysis parameter: --set analysis.key=value")
@@ -105,6 +107,7 @@ int main(int argc, char** argv) {
     }
     if (*analyze) {
       if (*analyze_from_opt) analyze_opts.from = analyze_from;
+      if (*analyze_until_opt) analyze_opts.until = analyze_until;
       return gouge::command_analyze(analyze_opts);
     }
   } catch (const gouge::Error& e) {

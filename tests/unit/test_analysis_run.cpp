@@ -52,6 +52,17 @@ TEST(AnalysisRun, ReadsTheShearWindow) {
   EXPECT_EQ(r.first_row, s.pre_rows + 50);
   EXPECT_EQ(r.rows(), s.shear_rows - 50);
   EXPECT_NEAR(r.time.front() - r.shear_start_time, 0.1, 1e-12);
+  // Up to 0.3 s of shear: records 50 to 150 of the shear phase, both ends included.
+  r = read_run(dir.string(), 0.1, FrictionSource::top, 0.3);
+  EXPECT_EQ(r.first_row, s.pre_rows + 50);
+  EXPECT_EQ(r.rows(), 101u);
+  EXPECT_NEAR(r.time.back() - r.shear_start_time, 0.3, 1e-12);
+  EXPECT_EQ(r.sensor_top_x.size(), 101u * s.sensors);
+  EXPECT_TRUE(r.warnings.empty());
+  // An end at or before the start, or a window of one record, is refused.
+  EXPECT_CONTAINS(error_of([&] { read_run(dir.string(), 0.2, FrictionSource::top, 0.2); }), "'until'");
+  EXPECT_CONTAINS(error_of([&] { read_run(dir.string(), 0.1, FrictionSource::top, 0.101); }),
+                  "analysis.until");
 }
 
 TEST(AnalysisRun, RefusesWhatItCannotAnalyse) {
@@ -156,6 +167,11 @@ TEST(AnalysisRun, ParametersFromTheAnalysisTable) {
   EXPECT_CONTAINS(error_of([&] { read_analysis_params(bad); }), "merge_gapp");
   gouge::Config neg = gouge::Config::from_string("[analysis]\nfrom = -1.0\n", "run.toml");
   EXPECT_CONTAINS(error_of([&] { read_analysis_params(neg); }), "analysis.from");
+  EXPECT_TRUE(std::isinf(p.until));
+  gouge::Config until = gouge::Config::from_string("[analysis]\nfrom = 0.1\nuntil = 0.4\n", "run.toml");
+  EXPECT_DOUBLE_EQ(read_analysis_params(until).until, 0.4);
+  gouge::Config early = gouge::Config::from_string("[analysis]\nfrom = 0.1\nuntil = 0.1\n", "run.toml");
+  EXPECT_CONTAINS(error_of([&] { read_analysis_params(early); }), "analysis.until");
   gouge::Config choice = gouge::Config::from_string("[analysis]\nevent_time = \"peak\"\n", "run.toml");
   EXPECT_CONTAINS(error_of([&] { read_analysis_params(choice); }), "peak_kinetic_energy");
   // Other tables of the run's configuration are not the analysis' business.
@@ -201,6 +217,27 @@ TEST(AnalysisRun, SyntheticRunHasTheKnownEvents) {
   // The sensitivity table: 4 gaps x 3 drops, all 0.08 s here.
   ASSERT_EQ(r.sensitivity_mean.size(), 12u);
   for (double m : r.sensitivity_mean) EXPECT_NEAR(m, 40 * dts, 1e-12);
+}
+
+TEST(AnalysisRun, AWindowEndingEarlyHoldsItsCyclesOnly) {
+  // Records 0 to 200 of the shear phase: the slip intervals 39, 79, ..., 199, the last one at the
+  // window's end (so it is cut), and one non-coherent jump per cycle.
+  const fs::path dir = scratch("until");
+  SyntheticRun s;
+  s.write(dir);
+  AnalysisParams p;
+  p.from = 0.0;
+  p.until = 200 * s.record_interval();
+  const RunData run = read_run(dir.string(), p.from, p.friction, p.until);
+  ASSERT_EQ(run.rows(), 201u);
+  const RunAnalysis r = analyse_run(run, p);
+  EXPECT_EQ(r.events_c, 5u);
+  EXPECT_EQ(r.events_nc, 5u);
+  EXPECT_EQ(r.slips.slips.time.size(), 5u);
+  EXPECT_EQ(r.slips.events.cut.back(), 1);
+  EXPECT_NEAR(r.ccdf_friction_drop.mean, 0.02, 1e-12);
+  const Json summary = summary_json(run, p, r);
+  EXPECT_NEAR(summary.find("window")->find("until")->find("value")->as_double(), p.until, 1e-15);
 }
 
 TEST(AnalysisRun, WritesBothFiles) {

@@ -56,6 +56,7 @@ void write_analysis_h5(const std::string& path, const RunData& run, const Analys
   file.set_double_attribute("normal_load", run.normal_load);
   file.set_double_attribute("shear_velocity", run.shear_velocity);
   file.set_double_attribute("from", run.from);
+  file.set_double_attribute("until", run.until);  // inf: to the last shear record
   file.set_double_attribute("shear_start_time", run.shear_start_time);
   file.set_double_attribute("window_start_time", run.time.front());
   file.set_double_attribute("window_end_time", run.time.back());

@@ -27,6 +27,9 @@ AnalysisParams read_analysis_params(Config& config) {
   Config a = config.sub("analysis");
   AnalysisParams p;
   p.from = a.get_double("from", p.from, Range::non_negative(), "s");
+  if (a.has("until")) {
+    p.until = a.get_double("until", p.until, Range::greater_than(p.from), "s");
+  }
   p.friction = friction_source_from_name(a.get_string("friction", "top", {"top", "bottom", "mean"}));
   p.noise_factor = a.get_double("noise_factor", p.noise_factor, Range::positive());
   p.noise_threshold = a.get_double("noise_threshold", p.noise_threshold, Range::non_negative(), "m");
@@ -76,6 +79,7 @@ AnalysisParams read_analysis_params(Config& config) {
 Json params_json(const AnalysisParams& p) {
   Json j = Json::object();
   j["from"] = Json::quantity(p.from, "s");
+  j["until"] = Json::quantity(p.until, "s");  // null: to the last record
   j["friction"] = friction_source_name(p.friction);
   j["noise_factor"] = Json::quantity(p.noise_factor, "1");
   j["noise_threshold"] = Json::quantity(p.noise_threshold, "m");
@@ -334,6 +338,7 @@ Json summary_json(const RunData& run, const AnalysisParams& p, const RunAnalysis
 
   Json& w = j["window"];
   w["from"] = Json::quantity(run.from, "s");
+  w["until"] = Json::quantity(run.until, "s");
   w["start_time"] = Json::quantity(run.time.front(), "s");
   w["end_time"] = Json::quantity(run.time.back(), "s");
   w["duration"] = Json::quantity(run.time.back() - run.time.front(), "s");

@@ -6,7 +6,7 @@
 //   gouge::Config config = gouge::Config::from_file(run_dir + "/config.toml");
 //   config.apply_override("analysis.merge_gap=2");
 //   AnalysisParams params = read_analysis_params(config);
-//   RunData run = read_run(run_dir, params.from, params.friction);
+//   RunData run = read_run(run_dir, params.from, params.friction, params.until);
 //   RunAnalysis result = analyse_run(run, params);
 //   write_analysis_h5(run_dir + "/analysis.h5", run, params, result);
 //   write_text_file(run_dir + "/summary.json", summary_json(run, params, result).dump());
@@ -40,7 +40,8 @@ enum class PdfNormalisation { all, per_class };
 enum class CorrelationSelection { all, pair };
 
 struct AnalysisParams {
-  double from = 3.0;  // s of shear: start of the analysed window
+  double from = 3.0;                                       // s of shear: start of the analysed window
+  double until = std::numeric_limits<double>::infinity();  // s of shear: its end (infinite: the last record)
   FrictionSource friction = FrictionSource::top;
   // Seismic moment (section 6.2).
   double noise_factor = 1.8;     // delta = noise_factor V Dt_s

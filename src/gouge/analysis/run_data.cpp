@@ -60,10 +60,11 @@ std::string join(const std::vector<std::string>& v) {
 
 }  // namespace
 
-RunData read_run(const std::string& dir, double from, FrictionSource friction) {
+RunData read_run(const std::string& dir, double from, FrictionSource friction, double until) {
   RunData r;
   r.dir = dir;
   r.from = from;
+  r.until = until;
   const fs::path d(dir);
   if (!fs::exists(d)) fail("run directory '{}' does not exist", dir);
   if (!fs::is_directory(d)) fail("'{}' is not a directory (expected a run directory)", dir);
@@ -81,6 +82,10 @@ RunData read_run(const std::string& dir, double from, FrictionSource friction) {
         dir);
   }
   if (!(from >= 0.0) || !std::isfinite(from)) fail("the analysis start 'from' must be >= 0 s (got {})", from);
+  if (!(until > from)) {
+    fail("the analysis end 'until' must be later than its start 'from' = {} s of shear (got {} s)", from,
+         until);
+  }
   r.timeseries_path = ts.string();
   const H5File file = H5File::open_read(r.timeseries_path);
   const std::string where = r.timeseries_path;
@@ -230,17 +235,18 @@ RunData read_run(const std::string& dir, double from, FrictionSource friction) {
     }
   }
   std::size_t last = first;  // one past the last shear record of the window
-  while (last < rows && phase[last] == shear_code) ++last;
-  if (last < rows) {
+  while (last < rows && phase[last] == shear_code && time[last] - r.shear_start_time <= until + tol) ++last;
+  if (last < rows && phase[last] != shear_code) {
     r.warnings.push_back(
         fmt::format("records after the shear phase (from {} s) are not analysed", time[last]));
   }
   if (first == rows || last - first < 2) {
     fail(
         "{}: the run has {:.6g} s of shear ({} records) up to {} s; the analysis window starts at {} s of "
-        "shear "
-        "(--from / analysis.from) and needs at least 2 records: nothing to analyse",
-        where, time[rows - 1] - r.shear_start_time, r.shear_rows, r.last_time, from);
+        "shear (--from / analysis.from){} and needs at least 2 records: nothing to analyse",
+        where, time[rows - 1] - r.shear_start_time, r.shear_rows, r.last_time, from,
+        std::isfinite(until) ? fmt::format(", ends at {} s (--until / analysis.until)", until)
+                             : std::string());
   }
   r.first_row = first;
   const auto b = static_cast<std::ptrdiff_t>(first);

@@ -9,6 +9,7 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -47,8 +48,10 @@ struct RunData {
   double shear_start_time = nan;  // time of the first shear record, minus its phase_time if recorded (s)
   double last_time = nan;         // time of the last record read (s)
 
-  // The analysed window: shear records with time - shear_start_time >= from (rows first_row ..).
-  double from = nan;  // s of shear
+  // The analysed window: shear records with from <= time - shear_start_time <= until (rows
+  // first_row ..).
+  double from = nan;                                       // s of shear
+  double until = std::numeric_limits<double>::infinity();  // s of shear (infinite: to the last one)
   std::size_t first_row = 0;
   std::vector<std::int64_t> step;
   std::vector<double> time;             // s, as recorded (since the start of the run)
@@ -64,8 +67,10 @@ struct RunData {
   double record_interval() const { return dt * static_cast<double>(record_every); }  // Dt_s (s)
 };
 
-// Reads `dir`; `from` is the start of the window in seconds of shear (>= 0).
-RunData read_run(const std::string& dir, double from, FrictionSource friction = FrictionSource::top);
+// Reads `dir`; `from` is the start of the window in seconds of shear (>= 0), `until` its end (> from;
+// infinite: the last shear record).
+RunData read_run(const std::string& dir, double from, FrictionSource friction = FrictionSource::top,
+                 double until = std::numeric_limits<double>::infinity());
 
 // True if `dir` holds a timeseries.h5 (so that a sweep directory can be told from a run directory).
 bool is_run_directory(const std::string& dir);

@@ -59,6 +59,11 @@ TEST(AnalysisRun, ReadsTheShearWindow) {
   EXPECT_NEAR(r.time.back() - r.shear_start_time, 0.3, 1e-12);
   EXPECT_EQ(r.sensor_top_x.size(), 101u * s.sensors);
   EXPECT_TRUE(r.warnings.empty());
+  // An end beyond the last record: the window ends there, with a warning.
+  r = read_run(dir.string(), 0.1, FrictionSource::top, 10.0);
+  EXPECT_EQ(r.rows(), s.shear_rows - 50);
+  ASSERT_EQ(r.warnings.size(), 1u);
+  EXPECT_CONTAINS(r.warnings[0], "before the window's end 'until' = 10 s");
   // An end at or before the start, or a window of one record, is refused.
   EXPECT_CONTAINS(error_of([&] { read_run(dir.string(), 0.2, FrictionSource::top, 0.2); }), "'until'");
   EXPECT_CONTAINS(error_of([&] { read_run(dir.string(), 0.1, FrictionSource::top, 0.101); }),

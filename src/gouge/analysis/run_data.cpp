@@ -240,6 +240,13 @@ RunData read_run(const std::string& dir, double from, FrictionSource friction, d
     r.warnings.push_back(
         fmt::format("records after the shear phase (from {} s) are not analysed", time[last]));
   }
+  if (std::isfinite(until) && last > first && (last == rows || phase[last] != shear_code) &&
+      time[last - 1] - r.shear_start_time < until - tol) {
+    r.warnings.push_back(
+        fmt::format("the shear records end at {:.6g} s of shear, before the window's end 'until' = {} s: the "
+                    "window ends there",
+                    time[last - 1] - r.shear_start_time, until));
+  }
   if (first == rows || last - first < 2) {
     fail(
         "{}: the run has {:.6g} s of shear ({} records) up to {} s; the analysis window starts at {} s of "

@@ -20,11 +20,12 @@ inline std::array<double, 3> barycentric(Vec2 x0, Vec2 x1, Vec2 x2, Vec2 p) {
 
 // The vertex whose barycentric coordinate is smallest: the contacting edge e* of PHYSICS.md 4.2
 // item 3 is the edge opposite it, from vertex (i+1)%3 to (i+2)%3. Ties go to the lower index.
+// Selects instead of branching (which vertex it is follows no pattern).
 inline int smallest_coordinate(const std::array<double, 3>& lambda) {
-  int i = 0;
-  if (lambda[1] < lambda[i]) i = 1;
-  if (lambda[2] < lambda[i]) i = 2;
-  return i;
+  const bool one = lambda[1] < lambda[0];
+  const double low = one ? lambda[1] : lambda[0];
+  const bool two = lambda[2] < low;
+  return two ? 2 : static_cast<int>(one);
 }
 
 // Position of target point k (0-based) of n on the edge a -> b: the midpoint rule

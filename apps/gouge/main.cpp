@@ -83,6 +83,9 @@ int main(int argc, char** argv) {
   sweep->add_flag("--slurm", sweep_opts.slurm,
                   "write DIR/sweep.slurm (a Slurm job array) instead of running");
   sweep->add_flag("--resume", sweep_opts.resume, "continue the sweep recorded in DIR/sweep.json");
+  sweep->add_flag("--fixed-threads", sweep_opts.fixed_threads,
+                  "keep --threads-per-job to the end (by default, once no case is left to start, the "
+                  "last running cases are resumed with the idle cores' threads)");
 
   CLI11_PARSE(app, argc, argv);
   try {

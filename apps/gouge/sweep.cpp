@@ -422,6 +422,8 @@ struct SweepCase {
   double wall_s = 0.0;  // of the last attempt in this sweep process
   pid_t pid = -1;
   Clock::time_point started;
+  int threads = 0;   // of the running process
+  int widen_to = 0;  // > 0: interrupted so as to resume with this many threads
 };
 
 std::string swept_text(const SweepCase& c) {
@@ -625,6 +627,7 @@ void write_manifest(const Sweep& s) {
     if (!c.failure.empty()) j["failure"] = c.failure;
     j["log"] = (fs::path("logs") / (c.name + ".log")).string();
     if (c.wall_s > 0.0) j["wall_time_s"] = c.wall_s;
+    if (c.threads > 0) j["threads"] = c.threads;  // of its last process in this sweep
     m["cases"].push_back(std::move(j));
   }
   write_atomically(s.dir / manifest_name, m.dump() + "\n");
@@ -729,7 +732,7 @@ int available_cores() {
 
 std::vector<std::string> run_arguments(const Sweep& s, const SweepCase& c, const std::string& exe) {
   const std::string dir = (s.dir / c.name).string();
-  const std::string threads = std::to_string(s.options.threads_per_job);
+  const std::string threads = std::to_string(c.threads > 0 ? c.threads : s.options.threads_per_job);
   if (c.start == Start::resume) return {exe, "run", "--resume", dir, "--threads", threads};
   std::vector<std::string> args = {exe, "run", s.config_path, "-o", dir, "--threads", threads};
   for (const std::string& o : c.overrides) {
@@ -806,6 +809,21 @@ std::string last_progress(const fs::path& log) {
   const auto bracket = found.find("] ");
   if (found.rfind("[info]", 0) == 0 && bracket != std::string::npos) found = found.substr(bracket + 2);
   return trim(found);
+}
+
+// The fraction of its steps a running case has done, from its last progress line ("step i/n
+// (p%)"); negative if there is none yet (it is still being set up).
+double progress_fraction(const fs::path& log) {
+  const std::string p = last_progress(log);
+  const auto close = p.find("%)");
+  if (close == std::string::npos) return -1.0;
+  const auto open = p.rfind('(', close);
+  if (open == std::string::npos) return -1.0;
+  try {
+    return std::stod(p.substr(open + 1, close - open - 1)) / 100.0;
+  } catch (const std::exception&) {
+    return -1.0;
+  }
 }
 
 // The last error message in a case's log ("gouge: error: ..." or "[error] ..."), for the report.
@@ -895,6 +913,13 @@ void finish_case(const Sweep& s, SweepCase& c, int raw, bool stopping) {
   }
 }
 
+// Widening: once no case is left to start, the cores of the finished cases go to those still
+// running. Each is interrupted (SIGINT: it writes a checkpoint and exits with status 130) and
+// resumed at once with cores / running threads, if it is stepping (it has a progress line) and
+// has done at most this fraction of its steps (near its end the restart would not pay).
+constexpr double widen_max_progress = 0.9;
+constexpr double widen_check_s = 5.0;  // how often the running cases' progress is looked at
+
 // Runs every case that is not finished, at most `jobs` at once. Returns the exit status.
 int run_local(Sweep& s, int jobs) {
   const std::string exe = self_executable().string();
@@ -909,6 +934,9 @@ int run_local(Sweep& s, int jobs) {
   stop_signal = 0;
   const SignalCatcher catcher;
   auto last_heartbeat = Clock::now();
+  auto last_widen_check = Clock::now();
+  // The cores the sweep uses when every slot is busy (no more than this process may use).
+  const int cores = std::min(jobs * s.options.threads_per_job, available_cores());
   while (next < queue.size() || !running.empty()) {
     const bool stopping = stop_signal != 0;
     if (stopping && !forwarded) {
@@ -925,6 +953,8 @@ int run_local(Sweep& s, int jobs) {
     while (!stopping && running.size() < static_cast<std::size_t>(jobs) && next < queue.size()) {
       SweepCase& c = s.cases[queue[next++]];
       c.started = Clock::now();
+      c.threads = s.options.threads_per_job;
+      c.widen_to = 0;
       c.pid = spawn(s, c, exe);
       c.status = Status::running;
       c.exit_status.reset();
@@ -939,12 +969,47 @@ int run_local(Sweep& s, int jobs) {
       SweepCase& c = s.cases[*it];
       int raw = 0;
       const pid_t r = ::waitpid(c.pid, &raw, WNOHANG);
-      if (r == c.pid) {
+      if (r == c.pid && c.widen_to > 0 && stop_signal == 0 && WIFEXITED(raw) && WEXITSTATUS(raw) == 130) {
+        // Interrupted to be widened: it goes on from its checkpoint with more threads (its wall
+        // time still counts from its first start).
+        c.threads = c.widen_to;
+        c.widen_to = 0;
+        c.start = Start::resume;
+        c.pid = spawn(s, c, exe);
+        logger()->info("sweep: case {} resumes from its checkpoint with {} threads (pid {})", c.name,
+                       c.threads, c.pid);
+        changed = true;
+        ++it;
+      } else if (r == c.pid) {
+        c.widen_to = 0;
         finish_case(s, c, raw, stop_signal != 0);
         it = running.erase(it);
         changed = true;
       } else {
         ++it;
+      }
+    }
+    if (!s.options.fixed_threads && stop_signal == 0 && next == queue.size() && !running.empty() &&
+        running.size() < static_cast<std::size_t>(jobs) &&
+        std::chrono::duration<double>(Clock::now() - last_widen_check).count() >= widen_check_s) {
+      last_widen_check = Clock::now();
+      const int share = cores / static_cast<int>(running.size());
+      int used = 0;
+      for (std::size_t i : running)
+        used += s.cases[i].widen_to > 0 ? s.cases[i].widen_to : s.cases[i].threads;
+      for (std::size_t i : running) {
+        SweepCase& c = s.cases[i];
+        if (c.widen_to > 0 || c.threads >= share) continue;
+        const double done = progress_fraction(log_path(s, c));
+        if (done < 0.0 || done > widen_max_progress) continue;
+        logger()->info(
+            "sweep: {} of {} cores idle: case {} ({:.0f}% done) writes a checkpoint and resumes with {} "
+            "threads",
+            std::max(0, cores - used), cores, c.name, 100.0 * done, share);
+        used += share - c.threads;
+        c.widen_to = share;
+        ::kill(c.pid, SIGINT);
+        changed = true;
       }
     }
     const bool heartbeat =

@@ -11,8 +11,10 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <array>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
@@ -130,8 +132,10 @@ std::size_t compare_bitwise(const fs::path& a_path, const fs::path& b_path) {
 TEST(Sweep, TwoLoadsRunConcurrentlyAndEqualDirectRuns) {
   const fs::path dir = scratch("two");
   const std::string common = sets(tiny_short);
+  // --fixed-threads: the last case is compared bit for bit with a 1-thread run below, energy sums
+  // included (a case given more threads adds those in another order).
   const Result r = gouge_cmd("sweep " + tiny + " --set protocol.normal_load=20e3,28e3" + common +
-                             " --jobs 2 --threads-per-job 1 -o " + dir.string());
+                             " --jobs 2 --threads-per-job 1 --fixed-threads -o " + dir.string());
   std::printf("%s", r.output.c_str());
   const fs::path a = dir / "normal_load=20e3";
   const fs::path b = dir / "normal_load=28e3";
@@ -182,6 +186,63 @@ TEST(Sweep, TwoLoadsRunConcurrentlyAndEqualDirectRuns) {
   EXPECT_NE(table.find("20000"), std::string::npos) << table;
   EXPECT_NE(table.find("28000"), std::string::npos) << table;
   EXPECT_EQ(lines_of(read_file(dir / "sweep_summary.csv")).size(), 3u);  // header and two runs
+  fs::remove_all(direct);
+  fs::remove_all(dir);
+}
+
+TEST(Sweep, TheLastCaseGetsTheIdleCores) {
+  if (std::thread::hardware_concurrency() < 2) GTEST_SKIP() << "needs 2 cores";
+  // A short and a long case, 1 thread each: when the short one is done, the long one writes a
+  // checkpoint and goes on with 2 threads (once it has logged its progress, every 10 s).
+  const fs::path dir = scratch("widen");
+  const std::string common = sets({"protocol.consolidation_velocity=0.4", "protocol.load_ramp_time=2e-4"});
+  const Result r = gouge_cmd("sweep " + tiny + " --set protocol.shear_duration=5e-4,0.06" + common +
+                             " --jobs 2 --threads-per-job 1 -o " + dir.string());
+  std::printf("%s", r.output.c_str());
+  const fs::path long_case = dir / "shear_duration=0.06";
+  ASSERT_TRUE(fs::is_regular_file(long_case / "run_summary.json")) << r.output;
+  EXPECT_EQ(r.status, checks_passed(dir / "shear_duration=5e-4") && checks_passed(long_case) ? 0 : 1);
+  EXPECT_NE(r.output.find("1 of 2 cores idle: case shear_duration=0.06"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("case shear_duration=0.06 resumes from its checkpoint with 2 threads"),
+            std::string::npos)
+      << r.output;
+  const std::string log = read_file(dir / "logs" / "shear_duration=0.06.log");
+  EXPECT_EQ(count(log, "# gouge sweep: "), 2u);
+  EXPECT_NE(log.find("run --resume " + long_case.string() + " --threads 2"), std::string::npos) << log;
+  EXPECT_NE(read_file(dir / "sweep.json").find("\"threads\": 2"), std::string::npos);
+
+  // Against a direct 1-thread run: the positions, forces and friction bit for bit; the sums over the
+  // model (energies, works) were added in another order on 2 threads, within 1e-9 of their largest.
+  const fs::path direct = scratch("widen_direct");
+  ASSERT_EQ(gouge_cmd("run " + tiny + " -o " + direct.string() +
+                      " --threads 1 --set protocol.shear_duration=0.06" + common)
+                .status,
+            checks_passed(long_case) ? 0 : 3);
+  const H5File a = H5File::open_read((long_case / "timeseries.h5").string());
+  const H5File b = H5File::open_read((direct / "timeseries.h5").string());
+  std::size_t identical = 0, sums = 0;
+  for (const std::string& name : a.dataset_names()) {
+    if (name.front() == '_') continue;
+    const auto x = read_double_array(a, name);
+    const auto y = read_double_array(b, name);
+    ASSERT_EQ(x.dims, y.dims) << name;
+    if (name.find("energy") != std::string::npos || name.find("work") != std::string::npos ||
+        name.find("dissipation") != std::string::npos) {
+      double scale = 0.0, diff = 0.0;
+      for (std::size_t i = 0; i < x.data.size(); ++i) {
+        scale = std::max(scale, std::abs(x.data[i]));
+        diff = std::max(diff, std::abs(x.data[i] - y.data[i]));
+      }
+      EXPECT_LE(diff, 1e-9 * std::max(scale, 1e-12)) << name;
+      ++sums;
+    } else {
+      EXPECT_EQ(std::memcmp(x.data.data(), y.data.data(), x.data.size() * sizeof(double)), 0) << name;
+      ++identical;
+    }
+  }
+  std::printf("widened case against a direct 1-thread run: %zu datasets identical, %zu sums within 1e-9\n",
+              identical, sums);
+  EXPECT_GT(identical, 20u);
   fs::remove_all(direct);
   fs::remove_all(dir);
 }

@@ -10,15 +10,6 @@
 
 namespace gouge {
 
-std::string format_duration(double s) {
-  if (!std::isfinite(s)) return "?";
-  if (s < 60.0) return fmt::format("{:.0f} s", s);
-  if (s < 3600.0) return fmt::format("{:.0f} min {:02.0f} s", std::floor(s / 60.0), std::fmod(s, 60.0));
-  if (s < 86400.0)
-    return fmt::format("{:.0f} h {:02.0f} min", std::floor(s / 3600.0), std::fmod(s, 3600.0) / 60.0);
-  return fmt::format("{:.1f} d", s / 86400.0);
-}
-
 Progress::Progress(std::uint64_t total_steps, double dt, double log_interval_s)
     : total_(total_steps), dt_(dt), log_interval_(log_interval_s), tty_(isatty(STDERR_FILENO) != 0) {
   start_ = last_ = Clock::now();

@@ -36,6 +36,4 @@ class Progress {
   double rate_ = 0.0;
 };
 
-std::string format_duration(double seconds);
-
 }  // namespace gouge

@@ -1,9 +1,11 @@
 #include "gouge/core/log.hpp"
 
+#include <fmt/format.h>
 #include <spdlog/sinks/basic_file_sink.h>
 #include <spdlog/sinks/stdout_color_sinks.h>
 
 #include <algorithm>
+#include <cmath>
 
 #include "gouge/core/error.hpp"
 
@@ -48,6 +50,18 @@ void set_log_level(const std::string& level) {
     fail("log level '{}' is not one of trace, debug, info, warn, error, off", level);
   }
   logger()->set_level(l);
+}
+
+std::string format_duration(double s) {
+  if (!std::isfinite(s)) return "?";
+  const double whole = std::round(std::max(s, 0.0));  // s
+  if (whole < 60.0) return fmt::format("{:.0f} s", whole);
+  if (whole < 3600.0)
+    return fmt::format("{:.0f} min {:02.0f} s", std::floor(whole / 60.0), std::fmod(whole, 60.0));
+  const double minutes = std::round(whole / 60.0);
+  if (minutes < 24.0 * 60.0)
+    return fmt::format("{:.0f} h {:02.0f} min", std::floor(minutes / 60.0), std::fmod(minutes, 60.0));
+  return fmt::format("{:.1f} d", s / 86400.0);
 }
 
 }  // namespace gouge

@@ -19,4 +19,8 @@ void close_log_files();
 // Sets the level from a name: trace, debug, info, warn, error, off.
 void set_log_level(const std::string& level);
 
+// A duration for a log line: "42 s", "3 min 05 s", "2 h 07 min", "1.5 d" (rounded to the last
+// unit shown, so never "60 s" or "60 min"); "?" if not finite.
+std::string format_duration(double seconds);
+
 }  // namespace gouge

@@ -954,15 +954,22 @@ int run_local(Sweep& s, int jobs) {
       SweepCase& c = s.cases[queue[next++]];
       c.started = Clock::now();
       c.threads = s.options.threads_per_job;
+      // The last case to start, with slots to spare (a sweep resumed with fewer cases left than
+      // slots): it starts with its share of the cores rather than being widened later.
+      if (!s.options.fixed_threads && next == queue.size() &&
+          running.size() + 1 < static_cast<std::size_t>(jobs))
+        c.threads = std::max(c.threads, cores / static_cast<int>(running.size() + 1));
       c.widen_to = 0;
       c.pid = spawn(s, c, exe);
       c.status = Status::running;
       c.exit_status.reset();
       c.failure.clear();
       running.push_back(c.index);
-      logger()->info("sweep: case {} {} (pid {}, log {})", c.name,
-                     c.start == Start::resume ? "resumes from its checkpoint" : "starts", c.pid,
-                     log_path(s, c).string());
+      logger()->info(
+          "sweep: case {} {}{} (pid {}, log {})", c.name,
+          c.start == Start::resume ? "resumes from its checkpoint" : "starts",
+          c.threads != s.options.threads_per_job ? fmt::format(" with {} threads", c.threads) : std::string(),
+          c.pid, log_path(s, c).string());
       changed = true;
     }
     for (auto it = running.begin(); it != running.end();) {

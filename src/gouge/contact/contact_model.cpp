@@ -33,18 +33,13 @@ v4d sqrt4(v4d v) {
 #endif
 }
 
-// Prefetches u[i] and w[i] of the five nodes of contact p (rw: 1 to write them).
+// Prefetches u[i] and w[i] of the five nodes of contact p (Write: 1 to write them).
 constexpr std::size_t prefetch_records = 8;  // contacts ahead
-[[gnu::always_inline]] inline void prefetch_nodes(const ContactPoint& p, const double* u, const double* w,
-                                                  int rw) {
+template <int Write>
+[[gnu::always_inline]] inline void prefetch_nodes(const ContactPoint& p, const double* u, const double* w) {
   for (const Index v : {p.a, p.b, p.c[0], p.c[1], p.c[2]}) {
-    if (rw) {
-      __builtin_prefetch(&u[v], 1);
-      __builtin_prefetch(&w[v], 1);
-    } else {
-      __builtin_prefetch(&u[v], 0);
-      __builtin_prefetch(&w[v], 0);
-    }
+    __builtin_prefetch(&u[v], Write);
+    __builtin_prefetch(&w[v], Write);
   }
 }
 
@@ -490,7 +485,7 @@ void ContactModel::evaluate_checked(const NodeView& view, double dt) {
       late.clear();
       // The velocities are read at random: those of a record a fixed number ahead are prefetched.
       for (std::size_t r = 0; r < out.size(); ++r) {
-        if (r + prefetch_records < out.size()) prefetch_nodes(out[r + prefetch_records], view.vx, view.vy, 0);
+        if (r + prefetch_records < out.size()) prefetch_nodes<0>(out[r + prefetch_records], view.vx, view.vy);
         late.push_back(tangential_dissipation(out[r], view, dt));
       }
       out.clear();
@@ -611,7 +606,7 @@ void ContactModel::evaluate_checked(const NodeView& view, double dt) {
       {
         for (double w : late) dissipated += w;
         for (std::size_t r = 0; r < out.size(); ++r) {
-          if (r + prefetch_records < out.size()) prefetch_nodes(out[r + prefetch_records], fx, fy, 1);
+          if (r + prefetch_records < out.size()) prefetch_nodes<1>(out[r + prefetch_records], fx, fy);
           const ContactPoint& p = out[r];
           const double wa = 1.0 - p.s, wb = p.s;
           fx[p.a] += wa * p.force.x;

@@ -13,7 +13,13 @@ function(gouge_test_suite kind)
                              GOUGE_BINARY="$<TARGET_FILE:gouge>" GOUGE_PYTHON="${GOUGE_PYTHON}")
   # CTest runs two tests at a time on the 2-core CI machine: one OpenMP thread each (a test that
   # measures thread independence sets its own count), so that the suite does not oversubscribe.
-  gtest_discover_tests(${kind}_tests PROPERTIES LABELS ${kind} ENVIRONMENT OMP_NUM_THREADS=1 DISCOVERY_TIMEOUT 60)
+  # The long tests that keep two cores busy (two threads, or two processes) have a test suite name
+  # ending in "OnTwoCores": they claim both of CTest's slots and run alone. Two such runs side by
+  # side slowed each other twentyfold (OpenMP threads spinning at barriers on a shared core).
+  gtest_discover_tests(${kind}_tests TEST_FILTER "-*OnTwoCores.*"
+                       PROPERTIES LABELS ${kind} ENVIRONMENT OMP_NUM_THREADS=1 DISCOVERY_TIMEOUT 60)
+  gtest_discover_tests(${kind}_tests TEST_FILTER "*OnTwoCores.*"
+                       PROPERTIES LABELS ${kind} ENVIRONMENT OMP_NUM_THREADS=1 PROCESSORS 2 DISCOVERY_TIMEOUT 60)
 endfunction()
 
 gouge_test_suite(unit)

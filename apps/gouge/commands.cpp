@@ -328,7 +328,7 @@ int command_run(const RunOptions& o) {
   };
 
   SignalGuard signals;
-  Progress progress(c->total_steps, c->dt);
+  Progress progress(c->total_steps, c->dt, o.progress_every);
   double max_total = 0.0;
   std::string last_phase = c->phase(state);
   if (!resume && c->snapshot_every > 0) snapshot("initial");

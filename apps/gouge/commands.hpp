@@ -13,6 +13,7 @@ struct RunOptions {
   int threads = 0;                     // 0: OpenMP default
   bool overwrite = false;              // replace an existing run directory
   std::string resume_dir;              // continue the run in this directory from its checkpoint
+  double progress_every = 10.0;        // wall seconds between progress lines in a log (not a terminal)
 };
 
 int command_info(const RunOptions& options);

@@ -47,6 +47,9 @@ int main(int argc, char** argv) {
       ->check(CLI::Range(1, 1024));
   run->add_option("--threads", run_opts.threads, "number of OpenMP threads (default: all cores)")
       ->check(CLI::Range(1, 1024));
+  run->add_option("--progress-every", run_opts.progress_every,
+                  "seconds of wall time between progress lines when the log is not a terminal (default 10)")
+      ->check(CLI::Range(0.1, 86400.0));
 
   gouge::AnalyzeOptions analyze_opts;
   double analyze_from = 0.0, analyze_until = 0.0;
@@ -86,6 +89,10 @@ int main(int argc, char** argv) {
   sweep->add_flag("--fixed-threads", sweep_opts.fixed_threads,
                   "keep --threads-per-job to the end (by default, once no case is left to start, the "
                   "last running cases are resumed with the idle cores' threads)");
+  sweep
+      ->add_option("--progress-every", sweep_opts.progress_every,
+                   "seconds of wall time between the progress lines in each case's log (default 10)")
+      ->check(CLI::Range(0.1, 86400.0));
 
   CLI11_PARSE(app, argc, argv);
   try {

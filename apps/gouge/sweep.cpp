@@ -733,8 +733,11 @@ int available_cores() {
 std::vector<std::string> run_arguments(const Sweep& s, const SweepCase& c, const std::string& exe) {
   const std::string dir = (s.dir / c.name).string();
   const std::string threads = std::to_string(c.threads > 0 ? c.threads : s.options.threads_per_job);
-  if (c.start == Start::resume) return {exe, "run", "--resume", dir, "--threads", threads};
-  std::vector<std::string> args = {exe, "run", s.config_path, "-o", dir, "--threads", threads};
+  const std::string every = fmt::format("{}", s.options.progress_every);
+  if (c.start == Start::resume)
+    return {exe, "run", "--resume", dir, "--threads", threads, "--progress-every", every};
+  std::vector<std::string> args = {exe,       "run",   s.config_path,      "-o", dir,
+                                   "--threads", threads, "--progress-every", every};
   for (const std::string& o : c.overrides) {
     args.push_back("--set");
     args.push_back(o);
@@ -918,7 +921,7 @@ void finish_case(const Sweep& s, SweepCase& c, int raw, bool stopping) {
 // resumed at once with cores / running threads, if it is stepping (it has a progress line) and
 // has done at most this fraction of its steps (near its end the restart would not pay).
 constexpr double widen_max_progress = 0.9;
-constexpr double widen_check_s = 5.0;  // how often the running cases' progress is looked at
+constexpr double widen_check_s = 5.0;  // how often the running cases' progress is looked at (at most)
 
 // Runs every case that is not finished, at most `jobs` at once. Returns the exit status.
 int run_local(Sweep& s, int jobs) {
@@ -998,7 +1001,8 @@ int run_local(Sweep& s, int jobs) {
     }
     if (!s.options.fixed_threads && stop_signal == 0 && next == queue.size() && !running.empty() &&
         running.size() < static_cast<std::size_t>(jobs) &&
-        std::chrono::duration<double>(Clock::now() - last_widen_check).count() >= widen_check_s) {
+        std::chrono::duration<double>(Clock::now() - last_widen_check).count() >=
+            std::min(widen_check_s, s.options.progress_every)) {
       last_widen_check = Clock::now();
       const int share = cores / static_cast<int>(running.size());
       int used = 0;
@@ -1101,13 +1105,15 @@ void write_slurm(Sweep& s) {
   script += "case_dir=\"$SWEEP/${CASES[$SLURM_ARRAY_TASK_ID]}\"\n";
   script += fmt::format("threads=\"${{SLURM_CPUS_PER_TASK:-{}}}\"\n", t);
   script += "export OMP_NUM_THREADS=\"$threads\"\n";
+  script += fmt::format("every={}  # wall seconds between progress lines\n", s.options.progress_every);
   script += "if [ -f \"$case_dir/run_summary.json\" ]; then\n";
   script += "  echo \"gouge sweep: $case_dir has finished\"\n";
   script += "elif [ -f \"$case_dir/checkpoint.h5\" ]; then\n";
-  script += "  exec \"$GOUGE\" run --resume \"$case_dir\" --threads \"$threads\"\n";
+  script += "  exec \"$GOUGE\" run --resume \"$case_dir\" --threads \"$threads\" --progress-every \"$every\"\n";
   script += "else\n";
   script +=
-      "  exec \"$GOUGE\" run \"$case_dir/config.toml\" -o \"$case_dir\" --overwrite --threads \"$threads\"\n";
+      "  exec \"$GOUGE\" run \"$case_dir/config.toml\" -o \"$case_dir\" --overwrite --threads \"$threads\" "
+      "--progress-every \"$every\"\n";
   script += "fi\n";
   const fs::path path = s.dir / "sweep.slurm";
   write_atomically(path, script);

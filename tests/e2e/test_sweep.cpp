@@ -129,7 +129,7 @@ std::size_t compare_bitwise(const fs::path& a_path, const fs::path& b_path) {
   return compared;
 }
 
-TEST(Sweep, TwoLoadsRunConcurrentlyAndEqualDirectRuns) {
+TEST(SweepOnTwoCores, TwoLoadsRunConcurrentlyAndEqualDirectRuns) {
   const fs::path dir = scratch("two");
   const std::string common = sets(tiny_short);
   // --fixed-threads: the last case is compared bit for bit with a 1-thread run below, energy sums
@@ -190,23 +190,24 @@ TEST(Sweep, TwoLoadsRunConcurrentlyAndEqualDirectRuns) {
   fs::remove_all(dir);
 }
 
-TEST(Sweep, TheLastCaseGetsTheIdleCores) {
+TEST(SweepOnTwoCores, TheLastCaseGetsTheIdleCores) {
   if (std::thread::hardware_concurrency() < 2) GTEST_SKIP() << "needs 2 cores";
   // A short and a long case, 1 thread each: when the short one is done, the long one writes a
-  // checkpoint and goes on with 2 threads (once it has logged its progress, every 10 s).
+  // checkpoint and goes on with 2 threads (once it has logged its progress, here every second; the
+  // long case takes about 10 s on one thread, the short one 2 s).
   const fs::path dir = scratch("widen");
   const std::string common = sets({"protocol.consolidation_velocity=0.4", "protocol.load_ramp_time=2e-4"});
-  const Result r = gouge_cmd("sweep " + tiny + " --set protocol.shear_duration=5e-4,0.06" + common +
-                             " --jobs 2 --threads-per-job 1 -o " + dir.string());
+  const Result r = gouge_cmd("sweep " + tiny + " --set protocol.shear_duration=5e-4,0.02" + common +
+                             " --jobs 2 --threads-per-job 1 --progress-every 1 -o " + dir.string());
   std::printf("%s", r.output.c_str());
-  const fs::path long_case = dir / "shear_duration=0.06";
+  const fs::path long_case = dir / "shear_duration=0.02";
   ASSERT_TRUE(fs::is_regular_file(long_case / "run_summary.json")) << r.output;
   EXPECT_EQ(r.status, checks_passed(dir / "shear_duration=5e-4") && checks_passed(long_case) ? 0 : 1);
-  EXPECT_NE(r.output.find("1 of 2 cores idle: case shear_duration=0.06"), std::string::npos) << r.output;
-  EXPECT_NE(r.output.find("case shear_duration=0.06 resumes from its checkpoint with 2 threads"),
+  EXPECT_NE(r.output.find("1 of 2 cores idle: case shear_duration=0.02"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("case shear_duration=0.02 resumes from its checkpoint with 2 threads"),
             std::string::npos)
       << r.output;
-  const std::string log = read_file(dir / "logs" / "shear_duration=0.06.log");
+  const std::string log = read_file(dir / "logs" / "shear_duration=0.02.log");
   EXPECT_EQ(count(log, "# gouge sweep: "), 2u);
   EXPECT_NE(log.find("run --resume " + long_case.string() + " --threads 2"), std::string::npos) << log;
   EXPECT_NE(read_file(dir / "sweep.json").find("\"threads\": 2"), std::string::npos);
@@ -215,7 +216,7 @@ TEST(Sweep, TheLastCaseGetsTheIdleCores) {
   // model (energies, works) were added in another order on 2 threads, within 1e-9 of their largest.
   const fs::path direct = scratch("widen_direct");
   ASSERT_EQ(gouge_cmd("run " + tiny + " -o " + direct.string() +
-                      " --threads 1 --set protocol.shear_duration=0.06" + common)
+                      " --threads 1 --set protocol.shear_duration=0.02" + common)
                 .status,
             checks_passed(long_case) ? 0 : 3);
   const H5File a = H5File::open_read((long_case / "timeseries.h5").string());

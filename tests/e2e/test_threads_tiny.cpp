@@ -26,7 +26,7 @@ int run(const std::string& args) {
   return WIFEXITED(st) ? WEXITSTATUS(st) : -1;
 }
 
-TEST(ThreadsTiny, TimeSeriesAgreeBetweenOneAndTwoThreads) {
+TEST(ThreadsTinyOnTwoCores, TimeSeriesAgreeBetweenOneAndTwoThreads) {
   const std::string tiny = std::string(GOUGE_SOURCE_DIR) + "/examples/tiny.toml";
   fs::path dir[2];
   for (int t = 0; t < 2; ++t) {

@@ -736,7 +736,7 @@ std::vector<std::string> run_arguments(const Sweep& s, const SweepCase& c, const
   const std::string every = fmt::format("{}", s.options.progress_every);
   if (c.start == Start::resume)
     return {exe, "run", "--resume", dir, "--threads", threads, "--progress-every", every};
-  std::vector<std::string> args = {exe,       "run",   s.config_path,      "-o", dir,
+  std::vector<std::string> args = {exe,         "run",   s.config_path,      "-o", dir,
                                    "--threads", threads, "--progress-every", every};
   for (const std::string& o : c.overrides) {
     args.push_back("--set");
@@ -1109,7 +1109,8 @@ void write_slurm(Sweep& s) {
   script += "if [ -f \"$case_dir/run_summary.json\" ]; then\n";
   script += "  echo \"gouge sweep: $case_dir has finished\"\n";
   script += "elif [ -f \"$case_dir/checkpoint.h5\" ]; then\n";
-  script += "  exec \"$GOUGE\" run --resume \"$case_dir\" --threads \"$threads\" --progress-every \"$every\"\n";
+  script +=
+      "  exec \"$GOUGE\" run --resume \"$case_dir\" --threads \"$threads\" --progress-every \"$every\"\n";
   script += "else\n";
   script +=
       "  exec \"$GOUGE\" run \"$case_dir/config.toml\" -o \"$case_dir\" --overwrite --threads \"$threads\" "

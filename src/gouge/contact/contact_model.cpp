@@ -467,6 +467,8 @@ void ContactModel::evaluate_checked(const NodeView& view, double dt) {
   // d and of the sums.
   const double wake_margin = 2e-9 * skin_;
   std::uint64_t visits = 0;
+  // The prefetches of the node data read at random (contact.prefetch: they change no result).
+  const bool prefetch = params_.prefetch;
   // Each part's results (forces on the nodes, potential, late work, history) are added in part
   // order, in an ordered block as soon as the part is done and the one before it has added its
   // own: the first parts' scatter overlaps the last ones' narrow phase, and the sums are those of
@@ -485,7 +487,8 @@ void ContactModel::evaluate_checked(const NodeView& view, double dt) {
       late.clear();
       // The velocities are read at random: those of a record a fixed number ahead are prefetched.
       for (std::size_t r = 0; r < out.size(); ++r) {
-        if (r + prefetch_records < out.size()) prefetch_nodes<0>(out[r + prefetch_records], view.vx, view.vy);
+        if (prefetch && r + prefetch_records < out.size())
+          prefetch_nodes<0>(out[r + prefetch_records], view.vx, view.vy);
         late.push_back(tangential_dissipation(out[r], view, dt));
       }
       out.clear();
@@ -538,7 +541,7 @@ void ContactModel::evaluate_checked(const NodeView& view, double dt) {
       Frame* frames = part_frames_[k].data();
       constexpr std::size_t prefetch_frames = 16;  // contactors ahead whose nodes are prefetched
       for (std::size_t q = 0; q < contactors.size(); ++q) {
-        if (q + prefetch_frames < contactors.size() && needed[q + prefetch_frames]) {
+        if (prefetch && q + prefetch_frames < contactors.size() && needed[q + prefetch_frames]) {
           for (const Index v : ct_.nodes[contactors[q + prefetch_frames]]) {
             __builtin_prefetch(&x[v]);
             __builtin_prefetch(&y[v]);
@@ -575,7 +578,7 @@ void ContactModel::evaluate_checked(const NodeView& view, double dt) {
         }
         // And the positions of the first edge of a target nearer ahead (its points are computed
         // from them first thing).
-        if (j + prefetch_points < awake.size()) {
+        if (prefetch && j + prefetch_points < awake.size()) {
           const Index ahead = targets[awake[j + prefetch_points]].triangle;
           const auto [a, b] = ct_.edge_nodes[ct_.edge_begin[ahead]];
           __builtin_prefetch(&x[a]);
@@ -606,7 +609,8 @@ void ContactModel::evaluate_checked(const NodeView& view, double dt) {
       {
         for (double w : late) dissipated += w;
         for (std::size_t r = 0; r < out.size(); ++r) {
-          if (r + prefetch_records < out.size()) prefetch_nodes<1>(out[r + prefetch_records], fx, fy);
+          if (prefetch && r + prefetch_records < out.size())
+            prefetch_nodes<1>(out[r + prefetch_records], fx, fy);
           const ContactPoint& p = out[r];
           const double wa = 1.0 - p.s, wb = p.s;
           fx[p.a] += wa * p.force.x;

@@ -300,12 +300,10 @@ struct Collision {
   }
 };
 
-std::vector<double> run_collision(int threads, int steps, bool restart, std::vector<double> shares = {},
-                                  bool prefetch = true) {
+std::vector<double> run_collision(int threads, int steps, bool restart, std::vector<double> shares = {}) {
   const int saved = omp_get_max_threads();
   omp_set_num_threads(threads);
   Collision c;
-  c.params.prefetch = prefetch;
   auto contact = std::make_unique<ContactModel>(c.model.mesh, c.model.thickness, c.params);
   if (!shares.empty()) contact->set_part_shares(shares);
   Stepper stepper(c.model, c.state, 2e-8);
@@ -342,20 +340,6 @@ TEST(ContactModel, ResultsDoNotDependOnTheNumberOfThreads) {
   EXPECT_EQ(differ, 0u) << "positions differ between 1 and 2 threads";
   std::printf("up to %.0f active points; %zu of %zu values differ between 1 and 2 threads\n", one.back(),
               differ, one.size());
-}
-
-// The prefetches (contact.prefetch) only move loads earlier: without them the positions are the
-// same bit for bit, on 1 and 2 threads.
-TEST(ContactModel, ResultsDoNotDependOnThePrefetches) {
-  for (int threads : {1, 2}) {
-    const std::vector<double> with = run_collision(threads, 400, false);
-    const std::vector<double> without = run_collision(threads, 400, false, {}, false);
-    EXPECT_GT(with.back(), 100.0);
-    ASSERT_EQ(with.size(), without.size());
-    std::size_t differ = 0;
-    for (std::size_t i = 0; i < with.size(); ++i) differ += with[i] != without[i];
-    EXPECT_EQ(differ, 0u) << threads << " threads";
-  }
 }
 
 // The narrow phase's split among the threads (balanced by measured speed in a run) moves only work

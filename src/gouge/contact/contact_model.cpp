@@ -33,16 +33,6 @@ v4d sqrt4(v4d v) {
 #endif
 }
 
-// Prefetches u[i] and w[i] of the five nodes of contact p (Write: 1 to write them).
-constexpr std::size_t prefetch_records = 8;  // contacts ahead
-template <int Write>
-[[gnu::always_inline]] inline void prefetch_nodes(const ContactPoint& p, const double* u, const double* w) {
-  for (const Index v : {p.a, p.b, p.c[0], p.c[1], p.c[2]}) {
-    __builtin_prefetch(&u[v], Write);
-    __builtin_prefetch(&w[v], Write);
-  }
-}
-
 // The largest float not above v (the gaps and wakes are stored as floats and must not exceed
 // the distances they stand for).
 float float_below(double v) {
@@ -467,8 +457,6 @@ void ContactModel::evaluate_checked(const NodeView& view, double dt) {
   // d and of the sums.
   const double wake_margin = 2e-9 * skin_;
   std::uint64_t visits = 0;
-  // The prefetches of the node data read at random (contact.prefetch: they change no result).
-  const bool prefetch = params_.prefetch;
   // Each part's results (forces on the nodes, potential, late work, history) are added in part
   // order, in an ordered block as soon as the part is done and the one before it has added its
   // own: the first parts' scatter overlaps the last ones' narrow phase, and the sums are those of
@@ -485,12 +473,7 @@ void ContactModel::evaluate_checked(const NodeView& view, double dt) {
       std::vector<double>& work = work_[k];
       std::vector<double>& late = late_work_[k];
       late.clear();
-      // The velocities are read at random: those of a record a fixed number ahead are prefetched.
-      for (std::size_t r = 0; r < out.size(); ++r) {
-        if (prefetch && r + prefetch_records < out.size())
-          prefetch_nodes<0>(out[r + prefetch_records], view.vx, view.vy);
-        late.push_back(tangential_dissipation(out[r], view, dt));
-      }
+      for (const ContactPoint& p : out) late.push_back(tangential_dissipation(p, view, dt));
       out.clear();
       history_out.clear();
       work.clear();
@@ -539,14 +522,7 @@ void ContactModel::evaluate_checked(const NodeView& view, double dt) {
       awake.resize(kept);
       // Frames of this configuration for those contactors.
       Frame* frames = part_frames_[k].data();
-      constexpr std::size_t prefetch_frames = 16;  // contactors ahead whose nodes are prefetched
       for (std::size_t q = 0; q < contactors.size(); ++q) {
-        if (prefetch && q + prefetch_frames < contactors.size() && needed[q + prefetch_frames]) {
-          for (const Index v : ct_.nodes[contactors[q + prefetch_frames]]) {
-            __builtin_prefetch(&x[v]);
-            __builtin_prefetch(&y[v]);
-          }
-        }
         if (!needed[q]) continue;
         const Index i = contactors[q];
         const Tri3& t = ct_.nodes[i];
@@ -566,7 +542,6 @@ void ContactModel::evaluate_checked(const NodeView& view, double dt) {
       // space, not in memory): those of the targets a fixed number ahead are prefetched, so that
       // their cache misses overlap instead of stalling the narrow phase one by one.
       constexpr std::size_t prefetch_ahead = 24;
-      constexpr std::size_t prefetch_points = 8;
       // The targets awake (the others have no contacts: their history entries, if any, are
       // dropped, as the next target's call steps past them).
       Batch batch;
@@ -575,16 +550,6 @@ void ContactModel::evaluate_checked(const NodeView& view, double dt) {
           const Index ahead = targets[awake[j + prefetch_ahead]].triangle;
           for (Index h = adjacency_begin_[ahead]; h < adjacency_begin_[ahead + 1]; ++h)
             __builtin_prefetch(&frames[adjacency_[h].slot]);
-        }
-        // And the positions of the first edge of a target nearer ahead (its points are computed
-        // from them first thing).
-        if (prefetch && j + prefetch_points < awake.size()) {
-          const Index ahead = targets[awake[j + prefetch_points]].triangle;
-          const auto [a, b] = ct_.edge_nodes[ct_.edge_begin[ahead]];
-          __builtin_prefetch(&x[a]);
-          __builtin_prefetch(&y[a]);
-          __builtin_prefetch(&x[b]);
-          __builtin_prefetch(&y[b]);
         }
         const ActiveTarget& target = targets[awake[j]];
         const Index t = target.triangle;
@@ -608,10 +573,7 @@ void ContactModel::evaluate_checked(const NodeView& view, double dt) {
 #pragma omp ordered
       {
         for (double w : late) dissipated += w;
-        for (std::size_t r = 0; r < out.size(); ++r) {
-          if (prefetch && r + prefetch_records < out.size())
-            prefetch_nodes<1>(out[r + prefetch_records], fx, fy);
-          const ContactPoint& p = out[r];
+        for (const ContactPoint& p : out) {
           const double wa = 1.0 - p.s, wb = p.s;
           fx[p.a] += wa * p.force.x;
           fy[p.a] += wa * p.force.y;

@@ -6,7 +6,6 @@
 //   penalty = 4e9            # E_p, Pa
 //   points_per_edge = 3      # target points n_t on every boundary edge
 //   skin = 0.0               # Verlet skin, m (0: 0.1 x the mean boundary-edge length)
-//   prefetch = true          # prefetches of node data read at random (no effect on results)
 //   [contact.friction]       # Coulomb coefficient per pair of body kinds
 //   default = 0.15
 //   grain_plate = 0.15       # keys <kind>_<kind>, kinds in the order grain, plate, foam, bar, block
@@ -34,10 +33,6 @@ struct ContactParams {
   // Coulomb friction coefficient mu for every pair of body kinds, indexed by BodyKind; symmetric.
   // Range: 0 to 10. G18: 0.15 for grain-grain and grain-plate contacts.
   std::array<std::array<double, body_kind_count>, body_kind_count> friction = default_friction(0.15);
-  // Prefetches of the node positions and velocities that the contact phase reads at random (of
-  // the contactors' frames, the targets' edges and the records' nodes, a few items ahead). They
-  // change no result, bit for bit; false turns them off, to measure what they gain.
-  bool prefetch = true;
 
   double friction_between(BodyKind a, BodyKind b) const {
     return friction[static_cast<int>(a)][static_cast<int>(b)];

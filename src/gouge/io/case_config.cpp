@@ -101,7 +101,6 @@ FaultGougeParams read_fault_gouge(Config& config) {
   p.contact.points_per_edge =
       static_cast<int>(ct.get_int("points_per_edge", p.contact.points_per_edge, Range::between(1, 16)));
   p.contact.skin = ct.get_double("skin", p.contact.skin, Range::non_negative(), "m");
-  p.contact.prefetch = ct.get_bool("prefetch", p.contact.prefetch);
   Config fr = ct.sub("friction");
   p.contact.set_friction_all(fr.get_double("default", 0.15, Range::between(0.0, 10.0)));
   for (int a = 0; a < body_kind_count; ++a) {

@@ -175,6 +175,7 @@ std::unique_ptr<Prepared> prepare(const std::string& preset, const fs::path& cac
   p->stepper->set_composite_every(c.composite_every);
   const fs::path cache = cache_dir / (preset + ".h5");
   const std::string hash = model_hash(c.model);
+  bool keep_cache = false;
   if (from_gmsh_order) {
     if (!fs::exists(cache)) fail("--from-gmsh-order: no checkpoint at '{}'", cache.string());
     Config gmsh_config = config;
@@ -196,6 +197,15 @@ std::unique_ptr<Prepared> prepare(const std::string& preset, const fs::path& cac
       p->stepper->restore(cp.stepper);
       c.restore(cp.case_state);
       p->from_cache = true;
+    } else {
+      // A state of another model (a dense state in Gmsh's numbering, say) is kept: it may have
+      // taken hours to make. --fresh replaces it.
+      keep_cache = true;
+      std::fprintf(stderr,
+                   "%s: '%s' holds a state of another model (one written with model.plate_order = gmsh "
+                   "needs --from-gmsh-order); timing a freshly prepared state, which is not written "
+                   "over it (--fresh replaces it)\n",
+                   preset.c_str(), cache.string().c_str());
     }
   }
   c.start(*p->stepper, p->state);
@@ -208,7 +218,7 @@ std::unique_ptr<Prepared> prepare(const std::string& preset, const fs::path& cac
       if (c.phase(p->state) == "shear") ++shear_steps;
       ++p->prepare_steps;
     }
-    if (overrides.empty()) {
+    if (overrides.empty() && !keep_cache) {
       fs::create_directories(cache_dir);
       Checkpoint cp;
       cp.state = p->state;

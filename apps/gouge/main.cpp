@@ -90,8 +90,10 @@ int main(int argc, char** argv) {
                   "keep --threads-per-job to the end (by default, once no case is left to start, the "
                   "last running cases are resumed with the idle cores' threads)");
   sweep
-      ->add_option("--progress-every", sweep_opts.progress_every,
-                   "seconds of wall time between the progress lines in each case's log (default 10)")
+      ->add_option(
+          "--progress-every", sweep_opts.progress_every,
+          "seconds of wall time between the progress lines in each case's log (default 10, or as the "
+          "sweep directory records)")
       ->check(CLI::Range(0.1, 86400.0));
 
   CLI11_PARSE(app, argc, argv);

@@ -610,6 +610,7 @@ void write_manifest(const Sweep& s) {
   }
   m["mode"] = s.mode;
   m["threads_per_job"] = s.options.threads_per_job;
+  m["progress_every_s"] = s.options.progress_every;
   m["cases"] = Json::array();
   for (const SweepCase& c : s.cases) {
     Json j = Json::object();
@@ -1146,6 +1147,10 @@ int command_sweep(const SweepOptions& o) {
     s.options.threads_per_job = t != nullptr && t->number >= 1.0 ? static_cast<int>(t->number) : 1;
   }
   if (s.options.threads_per_job < 1) fail("--threads-per-job {}: must be >= 1", s.options.threads_per_job);
+  if (s.options.progress_every == 0.0) {
+    const JsonValue* e = recorded ? recorded->get("progress_every_s") : nullptr;
+    s.options.progress_every = e != nullptr && e->number >= 0.1 ? e->number : 10.0;
+  }
   if (o.config_path.empty()) {
     if (!recorded) fail("gouge sweep: give CONFIG (or --resume to continue the sweep in {})", s.dir.string());
     const JsonValue* config = recorded->get("config");

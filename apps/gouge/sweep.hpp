@@ -20,7 +20,8 @@ struct SweepOptions {
   bool slurm = false;                     // write DIR/sweep.slurm instead of running
   bool resume = false;                    // continue the sweep recorded in DIR/sweep.json
   bool fixed_threads = false;             // never give idle cores to the last running cases
-  double progress_every = 10.0;           // wall seconds between the cases' progress lines
+  double progress_every = 0.0;            // wall seconds between the cases' progress lines; 0: as
+                                          // recorded in the sweep directory, or 10
   std::vector<std::string> command_line;  // as typed, for the manifest
 };
 

@@ -272,6 +272,8 @@ TEST(Sweep, InterruptedSweepResumesOnlyTheRest) {
     args.push_back(s);
   }
   args.insert(args.end(), {"--jobs", "1", "-o", dir.string()});
+  const std::size_t plain = args.size();  // the command without the option below
+  args.insert(args.end(), {"--progress-every", "3"});
   const fs::path first_log = dir.string() + ".first.log";
   const pid_t pid = start_sweep(args, first_log);
   ASSERT_GT(pid, 0);
@@ -305,9 +307,10 @@ TEST(Sweep, InterruptedSweepResumesOnlyTheRest) {
   EXPECT_NE(manifest.find("\"status\": \"interrupted\""), std::string::npos) << manifest;
   const auto first_done = fs::last_write_time(first / "run_summary.json");
 
-  // The same command again: the finished case is skipped, the other resumes from its checkpoint.
+  // The same command again (without --progress-every, which the manifest recorded): the finished
+  // case is skipped, the other resumes from its checkpoint.
   std::string again;
-  for (std::size_t i = 1; i < args.size(); ++i) again += " " + args[i];
+  for (std::size_t i = 1; i < plain; ++i) again += " " + args[i];
   const Result r = gouge_cmd("sweep" + again);
   std::printf("%s", r.output.c_str());
   EXPECT_EQ(r.status, checks_passed(first) && checks_passed(second) ? 0 : 1) << r.output;
@@ -318,7 +321,9 @@ TEST(Sweep, InterruptedSweepResumesOnlyTheRest) {
   EXPECT_EQ(count(read_file(dir / "logs" / "normal_load=20e3.log"), "# gouge sweep: "), 1u);
   const std::string second_log = read_file(dir / "logs" / "normal_load=28e3.log");
   EXPECT_EQ(count(second_log, "# gouge sweep: "), 2u);
-  EXPECT_NE(second_log.find("run --resume " + second.string()), std::string::npos);
+  EXPECT_NE(second_log.find("run --resume " + second.string() + " --threads 1 --progress-every 3"),
+            std::string::npos)
+      << second_log;
   EXPECT_NE(read_file(second / "log.txt").find("resumed from step"), std::string::npos);
   EXPECT_TRUE(fs::is_regular_file(second / "run_summary.json"));
 

@@ -735,10 +735,14 @@ std::vector<std::string> run_arguments(const Sweep& s, const SweepCase& c, const
   const std::string dir = (s.dir / c.name).string();
   const std::string threads = std::to_string(c.threads > 0 ? c.threads : s.options.threads_per_job);
   const std::string every = fmt::format("{}", s.options.progress_every);
-  if (c.start == Start::resume)
-    return {exe, "run", "--resume", dir, "--threads", threads, "--progress-every", every};
-  std::vector<std::string> args = {exe,         "run",   s.config_path,      "-o", dir,
-                                   "--threads", threads, "--progress-every", every};
+  std::vector<std::string> args = {exe, "run"};
+  if (c.start == Start::resume) {
+    args.insert(args.end(), {"--resume", dir});
+  } else {
+    args.insert(args.end(), {s.config_path, "-o", dir});
+  }
+  args.insert(args.end(), {"--threads", threads, "--progress-every", every});
+  if (c.start == Start::resume) return args;
   for (const std::string& o : c.overrides) {
     args.push_back("--set");
     args.push_back(o);

@@ -7,6 +7,7 @@
 #include <omp.h>
 
 #include <cmath>
+#include <memory>
 #include <numbers>
 #include <optional>
 #include <set>
@@ -476,6 +477,80 @@ TEST(ContactModel, SkinRebuildsOnlyWhenTwoBodiesMovedTheSkin) {
   double length = 0.0;
   for (const BoundaryEdge& e : mesh.boundary_edges) length += norm(mesh.reference(e.b) - mesh.reference(e.a));
   EXPECT_NEAR(automatic.skin(), 0.1 * length / 6.0, 1e-15);
+}
+
+// The automatic skin adapts to the rebuilds it causes: a node ringing with an amplitude of 2.5 times
+// the base skin (0.1 x the mean boundary-edge length) rebuilds the pairs every time it swings; the
+// skin is widened by 1.25 at each rebuild that comes less than 250 evaluations after the one before,
+// up to 3 times the base, where the ringing no longer rebuilds. After more than 20,000 evaluations
+// without a rebuild the next rebuild narrows it by 1.25. The forces are those of a fixed skin at
+// every evaluation, bit for bit, and a checkpoint carries the skin and the last build over.
+TEST(ContactModel, AutomaticSkinWidensWhileRebuildsComeQuickly) {
+  const Mesh mesh = hand_pair();
+  ContactParams fixed_params;
+  ContactModel automatic(mesh, 0.01, ContactParams{});
+  const double base = automatic.skin();
+  fixed_params.skin = base;
+  ContactModel fixed(mesh, 0.01, fixed_params);
+  Arrays a(mesh), b(mesh);
+  const double x2 = a.x[2];
+  std::unique_ptr<ContactModel> resumed;
+  Arrays c(mesh);
+  auto swing = [&](int e) {
+    // Node 2 of A (the vertex away from B) swings by 2.5 base skins every 10 evaluations.
+    const double x = (e / 10) % 2 == 0 ? x2 : x2 + 2.5 * base;
+    a.x[2] = b.x[2] = c.x[2] = x;
+  };
+  std::vector<double> skins;
+  for (int e = 0; e < 400; ++e) {
+    swing(e);
+    a.zero_forces();
+    b.zero_forces();
+    automatic.evaluate(a.view(), 1e-3);
+    fixed.evaluate(b.view(), 1e-3);
+    ASSERT_EQ(a.fx, b.fx) << "evaluation " << e;
+    ASSERT_EQ(a.fy, b.fy) << "evaluation " << e;
+    if (skins.empty() || automatic.skin() != skins.back()) skins.push_back(automatic.skin());
+    if (e == 35) {  // a checkpoint while the skin is still being widened
+      Blob blob;
+      automatic.save(blob);
+      resumed = std::make_unique<ContactModel>(mesh, 0.01, ContactParams{});
+      resumed->restore(blob);
+      c.x = a.x;
+      c.y = a.y;
+      EXPECT_EQ(resumed->skin(), automatic.skin());
+      EXPECT_GT(resumed->skin(), base);
+    }
+    if (e > 35) {
+      c.zero_forces();
+      resumed->evaluate(c.view(), 1e-3);
+      ASSERT_EQ(c.fx, a.fx) << "evaluation " << e;
+      ASSERT_EQ(resumed->skin(), automatic.skin()) << "evaluation " << e;
+      ASSERT_EQ(resumed->rebuilds(), automatic.rebuilds()) << "evaluation " << e;
+    }
+  }
+  // 1, 1.25, 1.5625, 1.953, 2.441, then the cap 3 (x base).
+  ASSERT_EQ(skins.size(), 6u);
+  for (std::size_t k = 1; k < 5; ++k) EXPECT_DOUBLE_EQ(skins[k], 1.25 * skins[k - 1]);
+  EXPECT_DOUBLE_EQ(skins.back(), 3.0 * base);
+  EXPECT_EQ(automatic.rebuilds(), 6u);  // the first build and one per widening
+  EXPECT_EQ(fixed.rebuilds(), 40u);     // every swing
+  // A quiet spell of more than 20,000 evaluations, then a move of over 3 base skins: the rebuild that
+  // follows narrows the skin.
+  a.x[2] = x2;
+  for (int e = 0; e < 20001; ++e) automatic.evaluate(a.view(), 1e-3);
+  EXPECT_EQ(automatic.rebuilds(), 6u);
+  a.x[2] = x2 - 3.5 * base;  // 3.5 base skins from x2, 6 from the other end of the swing
+  automatic.evaluate(a.view(), 1e-3);
+  EXPECT_EQ(automatic.rebuilds(), 7u);
+  EXPECT_DOUBLE_EQ(automatic.skin(), 3.0 * base / 1.25);
+  // A fixed skin never changes, and a checkpoint with a skin outside the automatic range is refused.
+  EXPECT_EQ(fixed.skin(), base);
+  Blob blob;
+  automatic.save(blob);
+  blob.doubles["contact_skin"] = {3.5 * base};
+  ContactModel other(mesh, 0.01, ContactParams{});
+  EXPECT_THROW(other.restore(blob), Error);
 }
 
 // The paper's grain (PHYSICS.md section 0): a boundary node of about 3e-8 kg on springs of about

@@ -57,8 +57,10 @@ ContactModel::ContactModel(const Mesh& mesh, double thickness, const ContactPara
     double length = 0.0;
     for (const BoundaryEdge& e : mesh.boundary_edges)
       length += norm(mesh.reference(e.b) - mesh.reference(e.a));
-    skin_ =
+    base_skin_ =
         mesh.boundary_edges.empty() ? 0.0 : 0.1 * length / static_cast<double>(mesh.boundary_edges.size());
+    skin_ = base_skin_;
+    adaptive_skin_ = base_skin_ > 0.0;
   }
   body_kind_.resize(mesh.bodies.size());
   for (std::size_t b = 0; b < mesh.bodies.size(); ++b)
@@ -161,7 +163,24 @@ void ContactModel::check_skin(const double* x, const double* y, bool use_bound) 
   second_at_check_ = second;
 }
 
+void ContactModel::adapt_skin() {
+  // The automatic skin follows the rebuilds it causes: rebuilds that come in quick succession (a
+  // node ringing with an amplitude near half the skin rebuilds the pairs every few dozen steps)
+  // widen it for the next build, a long quiet spell narrows it again. The skin only decides how
+  // many candidates are kept, never which contacts are found, so the forces do not depend on it;
+  // it depends on the evaluation count alone, so a run is reproducible, and it is checkpointed.
+  if (!adaptive_skin_ || !built_) return;
+  const std::uint64_t interval = evaluations_ - last_rebuild_;
+  if (interval < skin_short_interval) {
+    skin_ = std::min(skin_ * skin_factor, skin_widest * base_skin_);
+  } else if (interval > skin_long_interval) {
+    skin_ = std::max(skin_ / skin_factor, base_skin_);
+  }
+}
+
 void ContactModel::rebuild(const double* x, const double* y) {
+  adapt_skin();
+  last_rebuild_ = evaluations_;
   broad_.find_pairs(ct_, x, y, skin_, pairs_);
   const std::size_t m = ct_.contact_nodes.size();
   x_build_.resize(m);
@@ -984,6 +1003,9 @@ void ContactModel::save(Blob& blob, const NodeView* view) const {
   }
   blob.ints["contact_pairs"] = std::move(pairs);
   blob.ints["contact_built"] = {built_ ? 1 : 0};
+  // The skin the pairs were built with and the evaluation of that build (the automatic skin adapts).
+  blob.doubles["contact_skin"] = {skin_};
+  blob.ints["contact_last_rebuild"] = {static_cast<std::int64_t>(last_rebuild_)};
   // By point, each point's entries in the order written (the order of the earlier fixed-slot
   // layout, so the files are the same).
   std::vector<History> sorted = history_;
@@ -1045,6 +1067,27 @@ void ContactModel::restore(const Blob& blob) {
   for (auto& r : records_) r.clear();
   potential_ = dissipated_ = 0.0;
   built_ = blob.get_int("contact_built") != 0;
+  // Checkpoints before the adaptive skin (2026-12-19) hold neither: their pairs were built with the
+  // skin of the parameters, and the interval since the last build counts from the restart.
+  last_rebuild_ = evaluations_;
+  if (const auto it = blob.ints.find("contact_last_rebuild");
+      it != blob.ints.end() && it->second.size() == 1) {
+    if (it->second[0] < 0 || static_cast<std::uint64_t>(it->second[0]) > evaluations_)
+      fail("checkpoint: contact_last_rebuild = {} is not within 0 to {} evaluations", it->second[0],
+           evaluations_);
+    last_rebuild_ = static_cast<std::uint64_t>(it->second[0]);
+  }
+  if (const auto it = blob.doubles.find("contact_skin"); it != blob.doubles.end() && it->second.size() == 1) {
+    const double saved = it->second[0];
+    const double lo = adaptive_skin_ ? base_skin_ : params_.skin;
+    const double hi = adaptive_skin_ ? skin_widest * base_skin_ : params_.skin;
+    if (!(saved >= lo * (1.0 - 1e-12) && saved <= hi * (1.0 + 1e-12)))
+      fail(
+          "checkpoint: contact_skin = {} m is not within {} to {} m (the skin of this model's [contact] "
+          "parameters)",
+          saved, lo, hi);
+    skin_ = saved;
+  }
   bound_step_ = no_bound;
   const auto& pairs = blob.get_ints("contact_pairs");
   pairs_.clear();

@@ -130,7 +130,9 @@ class ContactModel final : public ForceContributor {
   // Changes the friction coefficient of a pair of body kinds from the next evaluation on.
   void set_friction(BodyKind a, BodyKind b, double mu);
   const ContactParams& params() const { return params_; }
-  // The skin in use (m): params.skin, or the automatic value when params.skin is 0.
+  // The skin in use (m): params.skin, or, when params.skin is 0, the automatic value: 0.1 x the
+  // mean boundary-edge length, widened up to 3 times that while rebuilds come less than 250
+  // evaluations apart (adapt_skin). The contact forces do not depend on it.
   double skin() const { return skin_; }
 
   // Statistics.
@@ -268,7 +270,19 @@ class ContactModel final : public ForceContributor {
 
   double thickness_;
   ContactParams params_;
-  double skin_ = 0.0;
+  double skin_ = 0.0;  // the skin the current pairs were built with (m)
+  // The automatic skin (params.skin = 0): base_skin_ = 0.1 x the mean boundary-edge length; at
+  // each rebuild it is widened by skin_factor (up to skin_widest x base_skin_) when the pairs
+  // lasted fewer than skin_short_interval evaluations, narrowed by skin_factor (down to
+  // base_skin_) when they lasted more than skin_long_interval (adapt_skin).
+  static constexpr double skin_factor = 1.25;
+  static constexpr double skin_widest = 3.0;
+  static constexpr std::uint64_t skin_short_interval = 250;
+  static constexpr std::uint64_t skin_long_interval = 20000;
+  double base_skin_ = 0.0;
+  bool adaptive_skin_ = false;
+  std::uint64_t last_rebuild_ = 0;  // evaluations_ at the last build
+  void adapt_skin();
   ContactTriangles ct_;
   BroadPhase broad_;
   std::vector<CandidatePair> pairs_;

@@ -5,7 +5,7 @@
 //   [contact]
 //   penalty = 4e9            # E_p, Pa
 //   points_per_edge = 3      # target points n_t on every boundary edge
-//   skin = 0.0               # Verlet skin, m (0: 0.1 x the mean boundary-edge length)
+//   skin = 0.0               # Verlet skin, m (0: automatic, from 0.1 x the mean boundary-edge length)
 //   [contact.friction]       # Coulomb coefficient per pair of body kinds
 //   default = 0.15
 //   grain_plate = 0.15       # keys <kind>_<kind>, kinds in the order grain, plate, foam, bar, block
@@ -28,7 +28,8 @@ struct ContactParams {
   // Verlet skin (m): candidate pairs are the contact triangles whose bounding circles are closer
   // than `skin`; they are rebuilt when the largest node move of one body since the last build plus
   // the largest of any other body's exceeds `skin` (both at most skin/2 in the worst case).
-  // 0 selects 0.1 x the mean length of the boundary edges. Range: >= 0.
+  // 0 selects the automatic skin: 0.1 x the mean length of the boundary edges, widened at rebuilds
+  // that come quickly (ContactModel::skin). A skin given here stays fixed. Range: >= 0.
   double skin = 0.0;
   // Coulomb friction coefficient mu for every pair of body kinds, indexed by BodyKind; symmetric.
   // Range: 0 to 10. G18: 0.15 for grain-grain and grain-plate contacts.

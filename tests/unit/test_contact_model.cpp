@@ -544,13 +544,31 @@ TEST(ContactModel, AutomaticSkinWidensWhileRebuildsComeQuickly) {
   automatic.evaluate(a.view(), 1e-3);
   EXPECT_EQ(automatic.rebuilds(), 7u);
   EXPECT_DOUBLE_EQ(automatic.skin(), 3.0 * base / 1.25);
-  // A fixed skin never changes, and a checkpoint with a skin outside the automatic range is refused.
+  // A fixed skin never changes. Pairs saved with a skin outside the automatic range (or another
+  // fixed skin) are rebuilt at the next evaluation, with the same forces.
   EXPECT_EQ(fixed.skin(), base);
   Blob blob;
   automatic.save(blob);
   blob.doubles["contact_skin"] = {3.5 * base};
   ContactModel other(mesh, 0.01, ContactParams{});
-  EXPECT_THROW(other.restore(blob), Error);
+  other.restore(blob);
+  EXPECT_EQ(other.skin(), base);
+  const std::uint64_t saved_rebuilds = other.rebuilds();
+  Arrays d(mesh);
+  d.x = a.x;
+  a.zero_forces();
+  automatic.evaluate(a.view(), 1e-3);
+  other.evaluate(d.view(), 1e-3);
+  EXPECT_EQ(other.rebuilds(), saved_rebuilds + 1);
+  EXPECT_EQ(d.fx, a.fx);
+  EXPECT_EQ(d.fy, a.fy);
+  ContactModel refixed(mesh, 0.01, fixed_params);
+  refixed.restore(blob);
+  EXPECT_EQ(refixed.skin(), base);
+  Blob from_automatic;
+  automatic.save(from_automatic);  // skin 2.4 base
+  refixed.restore(from_automatic);
+  EXPECT_EQ(refixed.skin(), base);
 }
 
 // The paper's grain (PHYSICS.md section 0): a boundary node of about 3e-8 kg on springs of about

@@ -1067,9 +1067,14 @@ void ContactModel::restore(const Blob& blob) {
   for (auto& r : records_) r.clear();
   potential_ = dissipated_ = 0.0;
   built_ = blob.get_int("contact_built") != 0;
-  // Checkpoints before the adaptive skin (2026-12-19) hold neither: their pairs were built with the
-  // skin of the parameters, and the interval since the last build counts from the restart.
+  // The skin the saved pairs were built with. Checkpoints before the adaptive skin (2026-12-19) do
+  // not hold it: their pairs were built with the start value, and the interval since the last
+  // build counts from the restart. Pairs built with a skin this model would not use (another
+  // contact.skin, or an automatic skin outside its range) are rebuilt at the next evaluation; the
+  // forces do not depend on the skin, only the rebuild counter does.
+  skin_ = adaptive_skin_ ? base_skin_ : params_.skin;
   last_rebuild_ = evaluations_;
+  bool other_skin = false;
   if (const auto it = blob.ints.find("contact_last_rebuild");
       it != blob.ints.end() && it->second.size() == 1) {
     if (it->second[0] < 0 || static_cast<std::uint64_t>(it->second[0]) > evaluations_)
@@ -1079,14 +1084,12 @@ void ContactModel::restore(const Blob& blob) {
   }
   if (const auto it = blob.doubles.find("contact_skin"); it != blob.doubles.end() && it->second.size() == 1) {
     const double saved = it->second[0];
-    const double lo = adaptive_skin_ ? base_skin_ : params_.skin;
-    const double hi = adaptive_skin_ ? skin_widest * base_skin_ : params_.skin;
-    if (!(saved >= lo * (1.0 - 1e-12) && saved <= hi * (1.0 + 1e-12)))
-      fail(
-          "checkpoint: contact_skin = {} m is not within {} to {} m (the skin of this model's [contact] "
-          "parameters)",
-          saved, lo, hi);
-    skin_ = saved;
+    const double lo = skin_, hi = adaptive_skin_ ? skin_widest * base_skin_ : params_.skin;
+    if (saved >= lo * (1.0 - 1e-12) && saved <= hi * (1.0 + 1e-12)) {
+      skin_ = saved;
+    } else {
+      other_skin = true;
+    }
   }
   bound_step_ = no_bound;
   const auto& pairs = blob.get_ints("contact_pairs");
@@ -1104,6 +1107,7 @@ void ContactModel::restore(const Blob& blob) {
     }
     build_adjacency();
   }
+  if (other_skin) built_ = false;
   const auto pending = blob.doubles.find("contact_pending_dissipation");
   restored_ = pending != blob.doubles.end();
   restored_pending_ = restored_ ? pending->second.at(0) : 0.0;

@@ -1091,6 +1091,7 @@ void ContactModel::restore(const Blob& blob) {
       other_skin = true;
     }
   }
+  if (other_skin) built_ = false;  // no adjacency to build for pairs that are rebuilt anyway
   bound_step_ = no_bound;
   const auto& pairs = blob.get_ints("contact_pairs");
   pairs_.clear();
@@ -1107,7 +1108,6 @@ void ContactModel::restore(const Blob& blob) {
     }
     build_adjacency();
   }
-  if (other_skin) built_ = false;
   const auto pending = blob.doubles.find("contact_pending_dissipation");
   restored_ = pending != blob.doubles.end();
   restored_pending_ = restored_ ? pending->second.at(0) : 0.0;

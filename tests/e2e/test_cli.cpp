@@ -166,6 +166,34 @@ TEST(Cli, PlateForcesHeldBeyondTheirStableStepAreRefused) {
   EXPECT_NE(ok.output.find("their forces every 8 steps"), std::string::npos) << ok.output;
 }
 
+// contact.pair_penalty.<kind>_<kind>: a bad value is refused with its key; the stable time step
+// uses the stiffest pair of each body (a grain-grain E_p four times the default halves the
+// contact limit of the tiny preset, 1.27e-7 s, below its dt of 1e-7 s); a softer pair is accepted,
+// and a pair far stiffer than both its bodies is warned of.
+TEST(Cli, PairPenaltyIsValidatedAndSetsTheContactTimeStep) {
+  const std::string tiny = std::string(GOUGE_SOURCE_DIR) + "/examples/tiny.toml";
+  const Result bad = run("info " + tiny + " --set contact.pair_penalty.plate_foam=-1");
+  EXPECT_EQ(bad.status, 1);
+  EXPECT_NE(bad.output.find("contact.pair_penalty.plate_foam"), std::string::npos) << bad.output;
+  EXPECT_NE(bad.output.find("-1"), std::string::npos) << bad.output;
+  const Result order = run("info " + tiny + " --set contact.pair_penalty.foam_plate=1e7");
+  EXPECT_EQ(order.status, 1);
+  EXPECT_NE(order.output.find("contact.pair_penalty.foam_plate"), std::string::npos) << order.output;
+  const Result stiff = run("info " + tiny + " --set contact.pair_penalty.grain_grain=1.6e10");
+  EXPECT_EQ(stiff.status, 1);
+  EXPECT_NE(stiff.output.find("time.dt"), std::string::npos) << stiff.output;
+  EXPECT_NE(stiff.output.find("contact springs"), std::string::npos) << stiff.output;
+  const Result soft = run("info " + tiny + " --set contact.pair_penalty.plate_foam=2.5e7");
+  EXPECT_EQ(soft.status, 0) << soft.output;
+  EXPECT_EQ(soft.output.find("chatter"), std::string::npos) << soft.output;
+  // The grains' E_p between the plates and foams (1,600 x the plates' modulus) is warned of.
+  const Result stiff_pair = run("info " + tiny + " --set contact.pair_penalty.plate_foam=4e9");
+  EXPECT_EQ(stiff_pair.status, 0) << stiff_pair.output;
+  EXPECT_NE(stiff_pair.output.find("1600 x the stiffer"), std::string::npos) << stiff_pair.output;
+  EXPECT_NE(stiff_pair.output.find("contact.pair_penalty.plate_foam"), std::string::npos)
+      << stiff_pair.output;
+}
+
 TEST(Cli, ExistingRunDirectoryIsNotOverwrittenWithoutAsking) {
   const fs::path dir = scratch("exists");
   fs::create_directories(dir);

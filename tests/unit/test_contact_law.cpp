@@ -110,6 +110,28 @@ TEST(ContactParams, DefaultsAreThoseOfThePaperAndValid) {
   EXPECT_EQ(ContactParams::friction_key(BodyKind::plate, BodyKind::grain), "grain_plate");
 }
 
+// contact.pair_penalty: E_p of one pair of kinds, symmetric; the other pairs keep contact.penalty.
+TEST(ContactParams, PairPenaltyReplacesThePenaltyOfOnePairOnly) {
+  ContactParams p;
+  EXPECT_EQ(p.penalty_between(BodyKind::plate, BodyKind::foam), 4e9);
+  p.set_pair_penalty(BodyKind::foam, BodyKind::plate, 2.5e7);
+  EXPECT_NO_THROW(p.validate());
+  EXPECT_EQ(p.penalty_between(BodyKind::plate, BodyKind::foam), 2.5e7);
+  EXPECT_EQ(p.penalty_between(BodyKind::foam, BodyKind::plate), 2.5e7);
+  EXPECT_EQ(p.penalty_between(BodyKind::grain, BodyKind::plate), 4e9);
+  EXPECT_EQ(p.penalty_between(BodyKind::foam, BodyKind::foam), 4e9);
+  // The largest over the pairs of a kind: the default still applies to the plate's other pairs.
+  EXPECT_EQ(p.largest_penalty_of(BodyKind::plate), 4e9);
+  p.set_pair_penalty(BodyKind::grain, BodyKind::grain, 8e9);
+  EXPECT_EQ(p.largest_penalty_of(BodyKind::grain), 8e9);
+  EXPECT_EQ(p.largest_penalty_of(BodyKind::foam), 4e9);
+  p.penalty = 1e6;  // a pair without its own value follows the default
+  EXPECT_EQ(p.penalty_between(BodyKind::grain, BodyKind::bar), 1e6);
+  EXPECT_EQ(p.penalty_between(BodyKind::plate, BodyKind::foam), 2.5e7);
+  p.set_pair_penalty(BodyKind::plate, BodyKind::foam, 0.0);
+  EXPECT_EQ(p.penalty_between(BodyKind::plate, BodyKind::foam), 1e6);
+}
+
 TEST(ContactParams, ErrorsNameTheKeyTheValueAndTheRange) {
   ContactParams p;
   p.penalty = -1.0;
@@ -134,6 +156,16 @@ TEST(ContactParams, ErrorsNameTheKeyTheValueAndTheRange) {
   p.friction[1][0] = 0.2;  // plate-grain only
   e = error_of([&] { p.validate(); });
   EXPECT_CONTAINS(e, "contact.friction.grain_plate");
+  EXPECT_CONTAINS(e, "symmetric");
+  p = {};
+  p.set_pair_penalty(BodyKind::foam, BodyKind::plate, -1.0);
+  e = error_of([&] { p.validate(); });
+  EXPECT_CONTAINS(e, "contact.pair_penalty.plate_foam = -1 Pa");
+  EXPECT_CONTAINS(e, "> 0");
+  p = {};
+  p.pair_penalty[2][1] = 1e7;  // foam-plate only
+  e = error_of([&] { p.validate(); });
+  EXPECT_CONTAINS(e, "contact.pair_penalty.plate_foam");
   EXPECT_CONTAINS(e, "symmetric");
 }
 

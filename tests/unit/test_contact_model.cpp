@@ -83,6 +83,32 @@ TEST(ContactModel, NormalForceOfOnePairByHand) {
               contact.potential_energy());
 }
 
+// The same pair (a grain into a plate) with E_p of the grain-plate pair set apart: force, energy and
+// tangential spring follow the pair's value, by hand as above.
+TEST(ContactModel, PairPenaltySetsTheForceOfItsPairOfKinds) {
+  const Mesh mesh = hand_pair();
+  ContactParams p;
+  p.penalty = 1e6;
+  p.set_pair_penalty(BodyKind::grain, BodyKind::plate, 3e6);
+  p.set_pair_penalty(BodyKind::grain, BodyKind::grain, 5e6);  // no such contact here
+  p.set_friction_all(0.2);
+  const double t = 0.01, dt = 0.1;
+  ContactModel contact(mesh, t, p);
+  Arrays a(mesh);
+  for (Index v = 0; v < 3; ++v) a.vx[v] = 0.05;  // a slow slide: the tangential spring sticks
+  contact.evaluate(a.view(), dt);
+  ASSERT_EQ(contact.active_point_count(), 3u);
+  const double fn = 1.0 / 3.0 * 3e6 * 0.05 * t;  // A E_p (h/H) t with E_p = 3e6
+  const double kt = 1.0 / 3.0 * 3e6 * t / 6.0;   // A E_p t / l_c
+  for (const ContactPoint& c : contact.contact_points()) {
+    EXPECT_NEAR(c.normal_force, fn, 1e-9);
+    EXPECT_NEAR(c.tangential_force, kt * 0.05 * dt, 1e-9);  // below the cap 0.2 f_N = 100 N
+    EXPECT_NEAR(c.energy, 0.5 / 3.0 * 3e6 * t * 2.0 * 0.05 * 0.05, 1e-9);
+  }
+  EXPECT_NEAR(a.fy[0] + a.fy[1] + a.fy[2], -3.0 * fn, 1e-9);
+  EXPECT_NEAR(contact.potential_energy(), 3.0 * 0.5 / 3.0 * 3e6 * t * 2.0 * 0.05 * 0.05, 1e-9);
+}
+
 TEST(ContactModel, SlidingFrictionOpposesTheSlipAtTheCap) {
   const Mesh mesh = hand_pair();
   ContactParams p;

@@ -787,6 +787,7 @@ double ContactModel::evaluate_target(Index t, const Frame* frames, const NodeVie
     touched = true;
 
     const double mu = params_.friction_between(target_kind, static_cast<BodyKind>(body_kind_[body]));
+    const double penalty = params_.penalty_between(target_kind, static_cast<BodyKind>(body_kind_[body]));
     for (int p = 0; p < npoints; ++p) {
       if (!(best[p] > 0.0)) continue;
       const Frame& f = frames[best_c[p]];
@@ -814,6 +815,7 @@ double ContactModel::evaluate_target(Index t, const Frame* frames, const NodeVie
       batch.lmin[k] = lambda[static_cast<std::size_t>(i)];
       batch.det[k] = f.a * f.d - f.b * f.c;
       batch.mu[k] = mu;
+      batch.penalty[k] = penalty;
 
       // Friction history of (point, contactor body). The friction acts along its reference edge:
       // the contacting edge e*, except where e* is an interior edge of the contactor body (within
@@ -883,6 +885,7 @@ void ContactModel::flush(Batch& q, const NodeView& view, double dt, std::vector<
     q.det[k] = q.det[0];
     q.slip[k] = q.slip[0];
     q.mu[k] = q.mu[0];
+    q.penalty[k] = q.penalty[0];
     q.keep_old[k] = q.keep_old[0];
     q.project[k] = q.project[0];
   }
@@ -895,11 +898,11 @@ void ContactModel::flush(Batch& q, const NodeView& view, double dt, std::vector<
   const double* y = view.y;
   const double* vx = view.vx;
   const double* vy = view.vy;
-  const double penalty = params_.penalty;
   const double th = thickness_;
   const int ppe = params_.points_per_edge;
 
   const v4d l0 = load(q.l0), l1 = load(q.l1), l2 = load(q.l2), lmin = load(q.lmin), s = load(q.s);
+  const v4d penalty = load(q.penalty);
   // The contacting edge, its outward normal and the triangle's height over it.
   const v4d ex = gather(x, q.v2) - gather(x, q.v1), ey = gather(y, q.v2) - gather(y, q.v1);
   const v4d lc = sqrt4(ex * ex + ey * ey);

@@ -236,7 +236,8 @@ class ContactModel final : public ForceContributor {
     Index o1[lanes], o2[lanes];  // the history's edge (v1, v2 where there is none or it is the same)
     Index t[lanes], c[lanes], point[lanes], body[lanes], reference[lanes];
     Tri3 cn[lanes];
-    double s[lanes], l0[lanes], l1[lanes], l2[lanes], lmin[lanes], det[lanes], slip[lanes], mu[lanes];
+    double s[lanes], l0[lanes], l1[lanes], l2[lanes], lmin[lanes], det[lanes], slip[lanes], mu[lanes],
+        penalty[lanes];
     long long keep_old[lanes], project[lanes];  // all bits set or none (vector masks)
     bool write[lanes];                          // into the history (a slot was free)
   };

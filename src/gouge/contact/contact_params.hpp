@@ -9,6 +9,8 @@
 //   [contact.friction]       # Coulomb coefficient per pair of body kinds
 //   default = 0.15
 //   grain_plate = 0.15       # keys <kind>_<kind>, kinds in the order grain, plate, foam, bar, block
+//   [contact.pair_penalty]   # E_p of one pair of body kinds instead of `penalty`, Pa
+//   plate_foam = 2.5e7       # keys <kind>_<kind> as in [contact.friction]
 #pragma once
 
 #include <array>
@@ -22,6 +24,12 @@ struct ContactParams {
   // Penalty parameter E_p of the normal force f_N = A E_p (h/H) t and of the tangential spring
   // A E_p d / l_c (Pa). G18 uses 10 x the grains' Young's modulus: 4 GPa. Range: > 0.
   double penalty = 4e9;
+  // E_p of one pair of body kinds (Pa), indexed by BodyKind, symmetric; 0: `penalty`. G18 sets
+  // E_p to 10 times the particles' Young's modulus for particle-particle and particle-plate
+  // contacts, "1-2 orders of the Young's modulus" (Tatone & Grasselli 2015); between two bodies
+  // much softer than the grains (the foams and the plates) the same rule gives a much smaller E_p
+  // (docs/contact.md, "Penalty per pair of body kinds"). Range: 0 or > 0 (finite).
+  std::array<std::array<double, body_kind_count>, body_kind_count> pair_penalty{};
   // Target points per boundary edge, at the midpoint-rule positions s_k = (k - 1/2)/n_t.
   // Range: 1 to 16.
   int points_per_edge = 3;
@@ -35,6 +43,16 @@ struct ContactParams {
   // Range: 0 to 10. G18: 0.15 for grain-grain and grain-plate contacts.
   std::array<std::array<double, body_kind_count>, body_kind_count> friction = default_friction(0.15);
 
+  // E_p between bodies of kinds a and b (Pa): the pair's own value, or `penalty`.
+  double penalty_between(BodyKind a, BodyKind b) const {
+    const double p = pair_penalty[static_cast<int>(a)][static_cast<int>(b)];
+    return p > 0.0 ? p : penalty;
+  }
+  // Sets E_p for the pair (a, b) in both orders; 0 restores `penalty` for it.
+  void set_pair_penalty(BodyKind a, BodyKind b, double penalty_pa);
+  // The largest E_p of any pair with kind a (Pa).
+  double largest_penalty_of(BodyKind a) const;
+
   double friction_between(BodyKind a, BodyKind b) const {
     return friction[static_cast<int>(a)][static_cast<int>(b)];
   }
@@ -44,7 +62,8 @@ struct ContactParams {
   void set_friction_all(double mu) { friction = default_friction(mu); }
 
   // Throws gouge::Error naming `contact.<key>`, the value and the allowed range (for friction:
-  // `contact.friction.<kind>_<kind>`, also when the table is not symmetric).
+  // `contact.friction.<kind>_<kind>`, for a pair's penalty `contact.pair_penalty.<kind>_<kind>`,
+  // also when the table is not symmetric).
   void validate() const;
 
   // "grain_plate": the key of a pair of kinds in `[contact.friction]`, the kind that comes first

@@ -110,6 +110,14 @@ FaultGougeParams read_fault_gouge(Config& config) {
       if (fr.has(key)) p.contact.set_friction(ka, kb, fr.get_double(key, 0.15, Range::between(0.0, 10.0)));
     }
   }
+  Config pp = ct.sub("pair_penalty");
+  for (int a = 0; a < body_kind_count; ++a) {
+    for (int b = a; b < body_kind_count; ++b) {
+      const auto ka = static_cast<BodyKind>(a), kb = static_cast<BodyKind>(b);
+      const std::string key = ContactParams::friction_key(ka, kb);
+      if (pp.has(key)) p.contact.set_pair_penalty(ka, kb, pp.get_double(key, 0.0, Range::positive(), "Pa"));
+    }
+  }
   p.contact.validate();
 
   p.dt = config.get_double("time.dt", p.dt, Range::positive(), "s");

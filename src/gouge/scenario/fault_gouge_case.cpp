@@ -2,7 +2,10 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
+#include <array>
 #include <cmath>
+#include <utility>
 
 #include "gouge/contact/contact_model.hpp"
 #include "gouge/core/error.hpp"
@@ -38,6 +41,33 @@ class FaultGougeCase final : public Case {
     if (p.dt > 0.8 * stable_.dt) {
       logger()->warn("time.dt = {:.4g} s is {:.2f} of the stable limit {:.4g} s ({})", p.dt,
                      p.dt / stable_.dt, stable_.dt, stable_.limited_by);
+    }
+    // Penalty springs far stiffer than both bodies of a pair: G18 (after Tatone & Grasselli 2015)
+    // takes E_p 1-2 orders above the Young's modulus; between the soft plates and foams the
+    // grains' 4 GPa is three orders above both, and the plate's face nodes chatter on the foams in
+    // impacts of 2-3 steps that create energy (docs/contact.md, "Penalty per pair of body kinds").
+    // The pairs of kinds that touch in this model (the bars are held to their plates, the two
+    // foams and the two plates are kept apart by the gouge).
+    const auto modulus = [&](BodyKind k) {
+      return k == BodyKind::grain   ? p.materials.grain.youngs_modulus
+             : k == BodyKind::plate ? p.materials.plate.youngs_modulus
+                                    : p.materials.foam.youngs_modulus;
+    };
+    const std::array<std::pair<BodyKind, BodyKind>, 4> touching = {{{BodyKind::grain, BodyKind::grain},
+                                                                    {BodyKind::grain, BodyKind::plate},
+                                                                    {BodyKind::grain, BodyKind::foam},
+                                                                    {BodyKind::plate, BodyKind::foam}}};
+    for (const auto& [a, b] : touching) {
+      const double stiffer = std::max(modulus(a), modulus(b));
+      const double ep = p.contact.penalty_between(a, b);
+      if (ep > 100.0 * stiffer) {
+        logger()->warn(
+            "contact: E_p = {:.3g} Pa between {} and {} is {:.0f} x the stiffer Young's modulus of the pair "
+            "({:.3g} Pa), above the 10-100 x of G18; such springs chatter and create energy: set "
+            "contact.pair_penalty.{} (docs/contact.md)",
+            ep, body_kind_name(a), body_kind_name(b), ep / stiffer, stiffer,
+            ContactParams::friction_key(a, b));
+      }
     }
     // Consolidation ends when the stress on the top bar reaches its target. Each bar closes at
     // v/2 and starts a compression wave in its plate that carries rho c v/2 at once (c the plane-

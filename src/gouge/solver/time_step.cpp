@@ -69,7 +69,9 @@ StableStep contact_stable_time_step(const Model& model, const ContactParams& par
         2.0 * signed_area(mesh.reference(tri[0]), mesh.reference(tri[1]), mesh.reference(tri[2]));
     const double length = norm(mesh.reference(e.b) - mesh.reference(e.a));
     const double height = twice_area / length;
-    const double k_point = (length / n_t) * params.penalty * model.thickness / height;
+    // The stiffest pair the edge's body can be in (contact.pair_penalty).
+    const double penalty = params.largest_penalty_of(mesh.bodies[mesh.node_body[e.a]].kind);
+    const double k_point = (length / n_t) * penalty * model.thickness / height;
     for (int k = 0; k < n_t; ++k) {
       const double s = target_point_parameter(k, n_t);
       stiffness[e.a] += 2.0 * (1.0 - s) * k_point;

@@ -24,7 +24,8 @@ StableStep composite_stable_time_step(const Model& model);
 // Stable time step of the penalty contact springs (PHYSICS.md 1.4): dt <= 2 sqrt(m / k) for every
 // node on a boundary edge, with m its lumped mass and k the stiffness it gathers from the target
 // points of its boundary edges, k = 2 sum_points w k_p: k_p = A E_p t / H the point spring
-// (A = l/n_t, H the height of the edge's own triangle onto the edge: contacts between elements of
+// (A = l/n_t, E_p the largest of the body's kind over the pairs of contact.pair_penalty, H the
+// height of the edge's own triangle onto the edge: contacts between elements of
 // similar size), w = 1 - s or s the node's weight, and the factor 2 for the symmetric two-role
 // evaluation (the node also carries the reactions of the other body's points). Bodies without
 // boundary edges do not limit it. Uses reference coordinates; the model must be prepared. Take

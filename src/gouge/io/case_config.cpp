@@ -103,18 +103,13 @@ FaultGougeParams read_fault_gouge(Config& config) {
   p.contact.skin = ct.get_double("skin", p.contact.skin, Range::non_negative(), "m");
   Config fr = ct.sub("friction");
   p.contact.set_friction_all(fr.get_double("default", 0.15, Range::between(0.0, 10.0)));
-  for (int a = 0; a < body_kind_count; ++a) {
-    for (int b = a; b < body_kind_count; ++b) {
-      const auto ka = static_cast<BodyKind>(a), kb = static_cast<BodyKind>(b);
-      const std::string key = ContactParams::friction_key(ka, kb);
-      if (fr.has(key)) p.contact.set_friction(ka, kb, fr.get_double(key, 0.15, Range::between(0.0, 10.0)));
-    }
-  }
+  // Per pair of body kinds: its friction coefficient and its own E_p, where given.
   Config pp = ct.sub("pair_penalty");
   for (int a = 0; a < body_kind_count; ++a) {
     for (int b = a; b < body_kind_count; ++b) {
       const auto ka = static_cast<BodyKind>(a), kb = static_cast<BodyKind>(b);
       const std::string key = ContactParams::friction_key(ka, kb);
+      if (fr.has(key)) p.contact.set_friction(ka, kb, fr.get_double(key, 0.15, Range::between(0.0, 10.0)));
       if (pp.has(key)) p.contact.set_pair_penalty(ka, kb, pp.get_double(key, 0.0, Range::positive(), "Pa"));
     }
   }

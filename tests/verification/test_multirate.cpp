@@ -13,13 +13,17 @@
 //   doubling of k multiplies it by 3-6.5 (5 and 4.2 expected for 2 -> 4 -> 8);
 // - the layer of elements with a node on a boundary edge is computed every step (a bar two
 //   elements wide follows the reference path bit for bit);
-// - a run saved in the middle of a window and restored goes on bit for bit.
+// - a run saved in the middle of a window and restored goes on bit for bit;
+// - with time.composite_from = "shear" the tiny model follows the reference path bit for bit
+//   through consolidation, load ramp and relaxation, and holds the plates' forces from the first
+//   step of shear on.
 // The bar tests hold every element (set_composite_every(k, true)), the pure scheme.
 #include <gtest/gtest.h>
 
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <memory>
 #include <numbers>
 #include <string>
 #include <vector>
@@ -263,6 +267,71 @@ TEST(Multirate, RestoredInTheMiddleOfAWindowGoesOnBitForBit) {
     ASSERT_EQ(a.x[v], b.x[v]) << v;
     ASSERT_EQ(a.vy[v], b.vy[v]) << v;
   }
+}
+
+}  // namespace
+
+namespace {
+
+TEST(Multirate, FromShearFollowsTheReferencePathUntilShearBegins) {
+  const gouge::test::SingleThread serial;
+  auto tiny = [](const std::vector<std::string>& overrides) {
+    gouge::Config config = gouge::Config::from_file(std::string(GOUGE_SOURCE_DIR) + "/examples/tiny.toml");
+    for (const std::string& o : overrides) config.apply_override(o);
+    return gouge::build_case(config);
+  };
+  // time.composite_from = "start" (the default): held from the first step.
+  {
+    std::unique_ptr<gouge::Case> c = tiny({"time.composite_every=4"});
+    State s = State::at_rest(c->model);
+    Stepper st(c->model, s, c->dt);
+    st.set_composite_every(c->composite_every);
+    c->start(st, s);
+    EXPECT_EQ(st.composite_every(), 4);
+  }
+  std::unique_ptr<gouge::Case> ref = tiny({});
+  std::unique_ptr<gouge::Case> late = tiny({"time.composite_every=4", "time.composite_from=shear"});
+  State a = State::at_rest(ref->model), b = State::at_rest(late->model);
+  Stepper sa(ref->model, a, ref->dt), sb(late->model, b, late->dt);
+  sa.set_composite_every(ref->composite_every);
+  sb.set_composite_every(late->composite_every);
+  ref->start(sa, a);
+  late->start(sb, b);
+  auto largest_difference = [&] {
+    double worst = 0.0;
+    for (Index v = 0; v < ref->model.mesh.node_count(); ++v) {
+      const double d = std::max(std::abs(a.x[v] - b.x[v]), std::abs(a.y[v] - b.y[v]));
+      if (!(d <= worst)) worst = d;  // NaN included
+    }
+    return worst;
+  };
+  long steps = 0;
+  const long most = 400000;
+  for (; steps < most; ++steps) {
+    ref->before_step(sa, a);
+    late->before_step(sb, b);
+    ASSERT_EQ(ref->phase(a), late->phase(b)) << "step " << steps;
+    if (late->phase(b) == "shear") break;
+    ASSERT_EQ(sb.composite_every(), 1) << "step " << steps << ", phase " << late->phase(b);
+    sa.step(false);
+    sb.step(false);
+  }
+  ASSERT_LT(steps, most) << "the tiny preset did not reach shear";
+  const double before = largest_difference();
+  EXPECT_EQ(before, 0.0);
+  EXPECT_EQ(sb.composite_every(), 4);
+  for (int n = 0; n < 2000; ++n) {
+    ref->before_step(sa, a);
+    late->before_step(sb, b);
+    sa.step(false);
+    sb.step(false);
+  }
+  const double after = largest_difference();
+  std::printf(
+      "tiny fault model, time.composite_every = 4 from shear: %ld steps to the start of shear, largest "
+      "position difference from k = 1 there %.3e m (expected 0), 2,000 steps later %.3e m (expected > 0)\n",
+      steps, before, after);
+  EXPECT_GT(after, 0.0);
 }
 
 }  // namespace

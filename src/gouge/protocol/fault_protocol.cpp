@@ -39,6 +39,10 @@ double FaultProtocol::applied_force(double time) const {
 }
 
 void FaultProtocol::apply(Stepper& stepper, double time) const {
+  if (p_.composite_every > 1) {
+    const bool before_shear = phase_ == Phase::consolidate || phase_ == Phase::load || phase_ == Phase::relax;
+    stepper.set_composite_every(p_.composite_from_shear && before_shear ? 1 : p_.composite_every);
+  }
   switch (phase_) {
     case Phase::consolidate:
       stepper.set_mass_damping(p_.consolidation_damping);
@@ -84,6 +88,12 @@ void FaultProtocol::enter(Phase next, Stepper& stepper, const State& state, cons
   phase_ = next;
   phase_start_ = state.time;
   if (next != Phase::done) logger()->info("phase '{}' begins", phase_name(next));
+  if (next == Phase::shear && p_.composite_every > 1 && p_.composite_from_shear) {
+    logger()->info(
+        "multi-rate plates from now on: the composite elements' forces every {} steps "
+        "(time.composite_every, time.composite_from = \"shear\")",
+        p_.composite_every);
+  }
   apply(stepper, state.time);
   stepper.set_group_force("bottom_bar",
                           {0.0, phase_ == Phase::consolidate ? 0.0 : applied_force(state.time)});

@@ -38,6 +38,10 @@ struct ProtocolParams {
   double shear_damping = 0.0;             // 1/s, mass damping while shearing
   double shear_duration = 1.0;            // s of shear
   double max_consolidation_time = 1.0;    // s; consolidation that has not reached its stress by then fails
+  // Multi-rate plates (time.composite_every, Stepper::set_composite_every): k, set on the stepper in
+  // every phase, or from the start of shear only (time.composite_from = "shear"; every step before).
+  int composite_every = 1;
+  bool composite_from_shear = false;
 };
 
 enum class Phase : int { consolidate = 0, load = 1, relax = 2, shear = 3, done = 4 };

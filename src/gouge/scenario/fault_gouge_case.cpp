@@ -155,10 +155,14 @@ class FaultGougeCase final : public Case {
     out.push_back(fmt::format("contact triangles {}, stable time step {:.4g} s (limited by {})",
                               contact_->triangles().size(), stable_.dt, stable_.limited_by));
     out.push_back(
-        fmt::format("plates: composite elements' stable step {:.4g} s ({}); their forces every {} step{} "
+        fmt::format("plates: composite elements' stable step {:.4g} s ({}); their forces every {} step{}{} "
                     "(time.composite_every, 1 to {} allowed at this dt)",
                     composite_stable_.dt, composite_stable_.limited_by, p_.composite_every,
-                    p_.composite_every == 1 ? "" : "s", composite_most_));
+                    p_.composite_every == 1 ? "" : "s",
+                    p_.composite_every > 1 && p_.protocol.composite_from_shear
+                        ? " from the start of shear, every step before (time.composite_from = \"shear\")"
+                        : "",
+                    composite_most_));
     out.push_back(fmt::format(
         "teeth per plate {} (pitch {:.3g} mm), mean sensor spacing {:.4g} mm, gouge {:.4g} mm x "
         "{:.4g} mm before consolidation",

@@ -118,7 +118,6 @@ FaultGougeParams read_fault_gouge(Config& config) {
   p.dt = config.get_double("time.dt", p.dt, Range::positive(), "s");
   p.composite_every = static_cast<int>(
       config.get_int("time.composite_every", p.composite_every, Range::between(1, 1000), "steps"));
-  p.protocol.composite_every = p.composite_every;
   p.protocol.composite_from_shear =
       config.get_string("time.composite_from", "start", {"start", "shear"}) == "shear";
 

@@ -40,6 +40,7 @@ struct ProtocolParams {
   double max_consolidation_time = 1.0;    // s; consolidation that has not reached its stress by then fails
   // Multi-rate plates (time.composite_every, Stepper::set_composite_every): k, set on the stepper in
   // every phase, or from the start of shear only (time.composite_from = "shear"; every step before).
+  // k is FaultGougeParams::composite_every, copied in by the fault-gouge case.
   int composite_every = 1;
   bool composite_from_shear = false;
 };

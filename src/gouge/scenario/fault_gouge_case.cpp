@@ -112,7 +112,10 @@ class FaultGougeCase final : public Case {
     record_every = p.record_every;
     snapshot_every = p.snapshot_every;
     checkpoint_every = p.checkpoint_every;
-    protocol_ = std::make_unique<FaultProtocol>(p.protocol, p.geometry.plate_width, p.geometry.thickness);
+    // The protocol sets the stepper's k per phase (time.composite_from): it takes k from here.
+    ProtocolParams protocol = p.protocol;
+    protocol.composite_every = p.composite_every;
+    protocol_ = std::make_unique<FaultProtocol>(protocol, p.geometry.plate_width, p.geometry.thickness);
     // Closing distance for the estimate: the initial clearance plus about 20% of the gouge thickness.
     closing_ = 2.0 * p.geometry.clearance + 0.2 * p.geometry.rows * p.geometry.grid;
     total_steps = protocol_->estimated_steps(dt, closing_);

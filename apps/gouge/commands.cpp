@@ -3,6 +3,9 @@
 #include <omp.h>
 
 #include <fmt/format.h>
+#include <fmt/ranges.h>
+
+#include <algorithm>
 #include <chrono>
 #include <csignal>
 #include <ctime>
@@ -188,8 +191,24 @@ int command_run(const RunOptions& o) {
   const bool resume = !o.resume_dir.empty();
   const fs::path dir(resume ? o.resume_dir : o.output_dir);
   Config config = resume ? Config::from_file((dir / "config.toml").string()) : load_config(o);
-  if (resume && !o.overrides.empty())
-    fail("--resume continues a run as configured: --set is not allowed with it");
+  // A resumed run may change only what does not touch the model or the steps already done: a
+  // longer (or shorter) shear extends (or ends) it as if it had been configured so from the start.
+  std::string extended;
+  if (resume && !o.overrides.empty()) {
+    for (const std::string& s : o.overrides) {
+      std::string key = s.substr(0, s.find('='));
+      key.erase(0, key.find_first_not_of(" \t"));
+      key.erase(key.find_last_not_of(" \t") + 1);
+      if (std::find(continuable_keys.begin(), continuable_keys.end(), key) == continuable_keys.end()) {
+        fail(
+            "--resume continues a run as configured: --set {} is not allowed with it (only {} may change "
+            "when a run goes on)",
+            s, fmt::join(continuable_keys, ", "));
+      }
+      config.apply_override(s);
+    }
+    extended = fmt::format("{}", fmt::join(o.overrides, " --set "));
+  }
   if (!resume && fs::exists(dir) && !fs::is_empty(dir) && !o.overwrite) {
     fail("run directory '{}' exists and is not empty: choose a new directory or pass --overwrite",
          dir.string());
@@ -240,6 +259,15 @@ int command_run(const RunOptions& o) {
     rows = cp.rows;
     snapshots = cp.snapshots;
     logger()->info("resumed from step {} (t = {:.6g} s, {} records)", state.step, state.time, rows);
+    if (!extended.empty()) {
+      // The run is no longer finished (a sweep reads run_summary.json as "finished"), and a later
+      // resume goes on with the new settings.
+      fs::remove(dir / "run_summary.json");
+      write_text(dir / "config.toml",
+                 fmt::format("# resolved configuration written by gouge {} (gouge run --resume --set {})\n{}",
+                             version_string, extended, config.resolved_toml()));
+      logger()->info("continuing with --set {} (written into config.toml)", extended);
+    }
     if (c->finished(state)) {
       logger()->warn(
           "the run in '{}' had already finished (phase '{}' at t = {:.6g} s): nothing is left to step. A "
@@ -252,6 +280,7 @@ int command_run(const RunOptions& o) {
 
   TimeSeriesWriter ts = resume ? TimeSeriesWriter::resume(series_path.string(), rows)
                                : TimeSeriesWriter::create(series_path.string());
+  if (!extended.empty()) ts.file().set_string_attribute("config", config.resolved_toml());
   if (!resume) {
     H5File& file = ts.file();
     file.set_string_attribute("case", c->name());

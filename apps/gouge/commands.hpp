@@ -16,6 +16,10 @@ struct RunOptions {
   double progress_every = 10.0;        // wall seconds between progress lines in a log (not a terminal)
 };
 
+// The configuration keys that may change when a run goes on (`gouge run --resume DIR --set key=value`,
+// `gouge sweep --resume DIR --set key=value`): they change neither the model nor the steps done.
+inline const std::vector<std::string> continuable_keys = {"protocol.shear_duration"};
+
 int command_info(const RunOptions& options);
 int command_run(const RunOptions& options);
 

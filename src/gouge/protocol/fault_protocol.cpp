@@ -87,6 +87,7 @@ void FaultProtocol::enter(Phase next, Stepper& stepper, const State& state, cons
   if (phase_ == Phase::relax) record_.relaxed_load = -stepper.group_load("bottom_bar").y;
   phase_ = next;
   phase_start_ = state.time;
+  if (next == Phase::shear) shear_start_ = state.time;
   if (next != Phase::done) logger()->info("phase '{}' begins", phase_name(next));
   if (next == Phase::shear && p_.composite_every > 1 && p_.composite_from_shear) {
     logger()->info(
@@ -167,16 +168,20 @@ void FaultProtocol::before_step(Stepper& stepper, const State& state) {
       }
       break;
     case Phase::shear:
-      if (state.step > 0) {
-        record_.shear_load_sum += -stepper.group_load("bottom_bar").y;
-        record_.shear_applied_sum += applied_force(t);
-        record_.shear_steps += 1;
-      }
+      // The duration first, so that the step at which the shear ends is not in the sums: a finished
+      // run extended later (restore) adds that step's load once, when it steps it.
       if (elapsed >= p_.shear_duration) {
         enter(Phase::done, stepper, state,
               fmt::format("sheared for protocol.shear_duration = {} s ({:.4g} m at V = {} m/s)",
                           p_.shear_duration, p_.shear_duration * p_.shear_velocity, p_.shear_velocity));
+        break;
       }
+      if (state.step > 0 && !skip_shear_sum_) {
+        record_.shear_load_sum += -stepper.group_load("bottom_bar").y;
+        record_.shear_applied_sum += applied_force(t);
+        record_.shear_steps += 1;
+      }
+      skip_shear_sum_ = false;
       break;
     case Phase::done:
       break;
@@ -184,7 +189,7 @@ void FaultProtocol::before_step(Stepper& stepper, const State& state) {
 }
 
 double FaultProtocol::shear_time(const State& state) const {
-  return phase_ == Phase::shear || phase_ == Phase::done ? state.time - phase_start_ : 0.0;
+  return phase_ == Phase::shear || phase_ == Phase::done ? state.time - shear_start_ : 0.0;
 }
 
 std::uint64_t FaultProtocol::estimated_steps(double dt, double consolidation_distance) const {
@@ -226,10 +231,11 @@ FaultProtocol::Snapshot FaultProtocol::snapshot() const {
           ke_window_,
           window_step_,
           top_stress_,
+          shear_start_,
           record_};
 }
 
-void FaultProtocol::restore(const Snapshot& s) {
+void FaultProtocol::restore(const Snapshot& s, bool shear_sum_counted) {
   phase_ = static_cast<Phase>(s.phase);
   phase_start_ = s.phase_start;
   start_stress_ = s.start_stress;
@@ -237,7 +243,22 @@ void FaultProtocol::restore(const Snapshot& s) {
   ke_window_ = s.ke_window;
   window_step_ = s.window_step;
   top_stress_ = s.top_stress;
+  shear_start_ = s.shear_start;
   record_ = s.record;
+  skip_shear_sum_ = false;
+  if (phase_ == Phase::done && std::isfinite(shear_start_)) {
+    // phase_start_ is when the shear ended.
+    const double sheared = phase_start_ - shear_start_;
+    if (sheared < p_.shear_duration) {
+      logger()->info(
+          "protocol.shear_duration = {} s is longer than the {:.6g} s this run had sheared when it finished: "
+          "the shear phase goes on",
+          p_.shear_duration, sheared);
+      phase_ = Phase::shear;
+      phase_start_ = shear_start_;
+      skip_shear_sum_ = shear_sum_counted;
+    }
+  }
 }
 
 }  // namespace gouge

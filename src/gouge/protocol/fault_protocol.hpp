@@ -16,6 +16,7 @@
 #pragma once
 
 #include <cstdint>
+#include <limits>
 #include <string>
 
 #include "gouge/solver/stepper.hpp"
@@ -64,6 +65,8 @@ class FaultProtocol {
   bool finished() const { return phase_ == Phase::done; }
   // Time since the shear phase began (s); 0 before it.
   double shear_time(const State& state) const;
+  // Simulated time at which the shear phase began (s); NaN before it.
+  double shear_start_time() const { return shear_start_; }
   // Normal stress on the top bar (Pa) measured at the last check.
   double top_stress() const { return top_stress_; }
   double phase_start_time() const { return phase_start_; }
@@ -95,10 +98,16 @@ class FaultProtocol {
     double ke_window = -1.0;
     std::uint64_t window_step = 0;
     double top_stress = 0.0;
+    double shear_start = std::numeric_limits<double>::quiet_NaN();  // NaN before shear
     Record record;
   };
   Snapshot snapshot() const;
-  void restore(const Snapshot& s);
+  // Restores a snapshot. A run that had finished its shear (phase done) but whose
+  // protocol.shear_duration is now longer than the shear it did goes on shearing: a finished run
+  // extended by `gouge run --resume DIR --set protocol.shear_duration=T` continues as the same run
+  // with duration T would have. `shear_sum_counted`: the snapshot's Record already holds the sums of
+  // the step at which it finished (checkpoints written before the shear start was saved).
+  void restore(const Snapshot& s, bool shear_sum_counted = false);
 
  private:
   void enter(Phase next, Stepper& stepper, const State& state, const std::string& reason);
@@ -114,6 +123,8 @@ class FaultProtocol {
   double ke_window_ = -1.0;
   std::uint64_t window_step_ = 0;
   double top_stress_ = 0.0;
+  double shear_start_ = std::numeric_limits<double>::quiet_NaN();
+  bool skip_shear_sum_ = false;  // the next shear step's load is in record_ already (restore)
   Record record_;
 };
 

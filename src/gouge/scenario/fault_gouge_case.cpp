@@ -296,6 +296,7 @@ class FaultGougeCase final : public Case {
                                 s.record.shear_load_sum,
                                 s.record.shear_applied_sum};
     blob.ints["protocol_shear_steps"] = {static_cast<std::int64_t>(s.record.shear_steps)};
+    blob.doubles["protocol_shear_start"] = {s.shear_start};
     const NodeView view{state_->x.data(),  state_->y.data(), state_->vx.data(),
                         state_->vy.data(), nullptr,          nullptr};
     contact_->save(blob, &view);
@@ -317,7 +318,22 @@ class FaultGougeCase final : public Case {
     s.record.shear_load_sum = d[7];
     s.record.shear_applied_sum = d[8];
     s.record.shear_steps = static_cast<std::uint64_t>(blob.get_int("protocol_shear_steps"));
-    protocol_->restore(s);
+    // Checkpoints written before 2026-12-20 hold no shear start. In the shear phase it is the phase's
+    // start; a finished run's phase start is when it finished, and its sums counted every shear step
+    // up to and including that one (one per step of dt).
+    bool counted = false;
+    if (blob.doubles.count("protocol_shear_start") != 0) {
+      const auto& start = blob.get_doubles("protocol_shear_start");
+      if (start.size() != 1)
+        fail("checkpoint: array 'protocol_shear_start' has {} values, expected 1", start.size());
+      s.shear_start = start[0];
+    } else if (s.phase == static_cast<int>(Phase::shear)) {
+      s.shear_start = s.phase_start;
+    } else if (s.phase == static_cast<int>(Phase::done)) {
+      s.shear_start = s.phase_start - static_cast<double>(s.record.shear_steps) * dt;
+      counted = true;
+    }
+    protocol_->restore(s, counted);
     contact_->restore(blob);
   }
 

@@ -29,6 +29,7 @@
 #include <sstream>
 #include <thread>
 
+#include "commands.hpp"
 #include "gouge/analysis/json.hpp"
 #include "gouge/core/error.hpp"
 #include "gouge/core/log.hpp"
@@ -414,6 +415,8 @@ struct SweepCase {
   std::string resolved;                                    // resolved configuration (TOML)
   std::string config_hash;                                 // fnv1a_hex(resolved)
   std::optional<std::int64_t> seed;                        // model.seed, when the preset has one
+  std::string previous_resolved;    // before the sweep's last `--resume --set` (empty: none)
+  std::vector<std::string> extend;  // --set passed to `gouge run --resume` when it goes on with them
 
   Status status = Status::pending;
   Start start = Start::fresh;
@@ -558,7 +561,25 @@ void inspect(const fs::path& sweep_dir, SweepCase& c) {
   if (!fs::is_regular_file(dir / "config.toml"))
     fail("case {}: '{}' is not empty and holds no config.toml (not a gouge run directory); move it away",
          c.name, dir.string());
-  if (recorded_config(dir) != c.resolved)
+  const std::string recorded = recorded_config(dir);
+  if (recorded != c.resolved && !c.previous_resolved.empty() && recorded == c.previous_resolved) {
+    // Run with the settings before the sweep's last `--resume --set`: it goes on with the new ones.
+    if (fs::is_regular_file(dir / "checkpoint.h5")) {
+      c.status = Status::interrupted;
+      c.start = Start::resume;
+      for (const std::string& o : c.overrides) {
+        if (std::find(continuable_keys.begin(), continuable_keys.end(), o.substr(0, o.find('='))) !=
+            continuable_keys.end())
+          c.extend.push_back(o);
+      }
+    } else {
+      logger()->warn("sweep: case {} holds no checkpoint.h5 to go on from: it runs again from the start",
+                     c.name);
+      c.start = Start::overwrite;
+    }
+    return;
+  }
+  if (recorded != c.resolved)
     fail(
         "case {}: {} differs from this sweep's configuration of the case (was the case run with other "
         "settings, or by another version of gouge?); use a new sweep directory",
@@ -579,6 +600,7 @@ struct Sweep {
   fs::path dir;
   std::string config_path;              // absolute
   std::vector<std::string> overrides;   // as given
+  std::vector<std::string> previous;    // the overrides before the last `--resume --set` (or none)
   std::vector<Assignment> assignments;  // parsed
   std::vector<SweepCase> cases;
   SweepOptions options;
@@ -599,6 +621,10 @@ void write_manifest(const Sweep& s) {
   m["config"] = s.config_path;
   m["overrides"] = Json::array();
   for (const std::string& o : s.overrides) m["overrides"].push_back(o);
+  if (!s.previous.empty()) {
+    m["previous_overrides"] = Json::array();
+    for (const std::string& o : s.previous) m["previous_overrides"].push_back(o);
+  }
   m["axes"] = Json::array();
   for (const Assignment& a : s.assignments) {
     if (a.values.size() < 2) continue;
@@ -742,7 +768,10 @@ std::vector<std::string> run_arguments(const Sweep& s, const SweepCase& c, const
     args.insert(args.end(), {s.config_path, "-o", dir});
   }
   args.insert(args.end(), {"--threads", threads, "--progress-every", every});
-  if (c.start == Start::resume) return args;
+  if (c.start == Start::resume) {
+    for (const std::string& o : c.extend) args.insert(args.end(), {"--set", o});
+    return args;
+  }
   for (const std::string& o : c.overrides) {
     args.push_back("--set");
     args.push_back(o);
@@ -1138,6 +1167,7 @@ int command_sweep(const SweepOptions& o) {
   if (o.output_dir.empty()) fail("gouge sweep: give the sweep directory with -o DIR");
   Sweep s;
   s.options = o;
+  std::vector<std::string> extension;  // --resume DIR --set key=value (continuable keys only)
   s.dir = fs::absolute(o.output_dir).lexically_normal();
   if (s.dir.filename().empty()) s.dir = s.dir.parent_path();  // "runs/sweep/"
   s.mode = o.slurm ? "slurm" : "local";
@@ -1161,9 +1191,10 @@ int command_sweep(const SweepOptions& o) {
     if (config == nullptr) fail("{}: no \"config\" recorded", manifest.string());
     s.config_path = config->text;
     s.overrides = string_list(recorded->get("overrides"));
-    if (!o.overrides.empty())
-      fail("--resume without CONFIG continues the sweep as recorded in {}: --set is not allowed with it",
-           manifest.string());
+    s.previous = string_list(recorded->get("previous_overrides"));
+    // `--resume DIR --set key=value` for a continuable key: the cases go on with the new value (a
+    // finished case is extended, as `gouge run --resume CASE --set key=value` does).
+    if (!o.overrides.empty()) extension = o.overrides;
   } else {
     s.config_path = fs::absolute(o.config_path).lexically_normal().string();
     s.overrides = o.overrides;
@@ -1173,7 +1204,39 @@ int command_sweep(const SweepOptions& o) {
     fail("'{}' exists and is not a sweep directory (no {}): choose a new directory", s.dir.string(),
          manifest_name);
 
+  std::vector<std::string> extended = s.overrides;  // the overrides once the extension is applied
+  for (const std::string& e : extension) {
+    const auto eq = e.find('=');
+    const std::string key = eq == std::string::npos ? std::string() : trim(std::string_view(e).substr(0, eq));
+    if (std::find(continuable_keys.begin(), continuable_keys.end(), key) == continuable_keys.end()) {
+      fail(
+          "--resume without CONFIG continues the sweep as recorded in {}: --set {} is not allowed with it "
+          "(only {} may change when a sweep goes on)",
+          manifest.string(), e, join(continuable_keys, ", "));
+    }
+    if (split_values(e.substr(eq + 1), e).size() != 1)
+      fail("--set {}: a sweep that goes on takes one value of {}, not a list", e, key);
+    const std::string assignment = key + "=" + trim(std::string_view(e).substr(eq + 1));
+    bool replaced = false;
+    for (std::string& r : extended) {
+      const auto req = r.find('=');
+      if (trim(std::string_view(r).substr(0, req)) != key) continue;
+      if (split_values(r.substr(req + 1), r).size() != 1)
+        fail("--set {}: {} is an axis of this sweep ({}); it cannot be set when the sweep goes on", e, key,
+             r);
+      r = assignment;
+      replaced = true;
+    }
+    if (!replaced) extended.push_back(assignment);
+  }
+  if (!extension.empty() && o.slurm)
+    fail(
+        "--slurm with --resume --set: a Slurm sweep cannot go on with new settings; extend each case with "
+        "`gouge run --resume CASE --set {}` in a job, or run the sweep locally",
+        join(extension, " --set "));
+
   // Every case resolved and validated before anything is written or started.
+  if (extended != s.overrides) s.previous = s.overrides;  // as recorded, checked against the manifest below
   s.assignments = parse_assignments(s.overrides);
   s.cases = form_cases(s.assignments);
   const auto axes = std::count_if(s.assignments.begin(), s.assignments.end(),
@@ -1186,6 +1249,27 @@ int command_sweep(const SweepOptions& o) {
   fs::create_directories(s.dir);
   const DirectoryLock lock(s.dir);
   if (recorded) check_manifest(s, *recorded);
+  if (!extension.empty() && extended == s.overrides)
+    logger()->info("sweep: --set {} is already the sweep's setting", join(extension, " --set "));
+  s.overrides = extended;
+  if (!s.previous.empty() && s.previous != s.overrides) {
+    // Each case as it was before the last `--resume --set`, to recognise the run directories that
+    // have not gone on with the new settings yet.
+    std::vector<SweepCase> before = form_cases(parse_assignments(s.previous));
+    for (SweepCase& c : before) resolve(s.config_path, c);
+    s.assignments = parse_assignments(s.overrides);
+    std::vector<SweepCase> now = form_cases(s.assignments);
+    if (now.size() != before.size()) fail("internal: the sweep's cases changed with --resume --set");
+    for (std::size_t i = 0; i < now.size(); ++i) {
+      if (now[i].name != before[i].name)
+        fail("internal: case {} is named {} then, {} now", i, before[i].name, now[i].name);
+      resolve(s.config_path, now[i]);
+      now[i].previous_resolved = before[i].resolved;
+    }
+    s.cases = std::move(now);
+  } else {
+    s.previous.clear();
+  }
   for (SweepCase& c : s.cases) inspect(s.dir, c);
   if (!log_to_file((s.dir / "sweep.log").string(), true))
     fail("cannot write '{}'", (s.dir / "sweep.log").string());
@@ -1202,8 +1286,10 @@ int command_sweep(const SweepOptions& o) {
     } else {
       ++fresh;
     }
-    logger()->info("sweep: case {} {}: {}{}", c.index, c.name, status_name(c.status),
-                   c.seed ? fmt::format(", seed {}", *c.seed) : std::string());
+    logger()->info(
+        "sweep: case {} {}: {}{}{}", c.index, c.name, status_name(c.status),
+        c.seed ? fmt::format(", seed {}", *c.seed) : std::string(),
+        c.extend.empty() ? std::string() : fmt::format(", goes on with --set {}", join(c.extend, " --set ")));
   }
   if (o.slurm) {
     write_slurm(s);

@@ -186,4 +186,49 @@ TEST(FaultTiny, KilledAndResumedRunIsBitIdentical) {
   fs::remove_all(d);
 }
 
+// A finished run resumed with a longer protocol.shear_duration goes on shearing and ends as the run
+// with that duration from the start: the same time series and checks, bit for bit. Keys that
+// change the model are refused with a resume.
+TEST(FaultTiny, FinishedRunExtendedByALongerShearIsBitIdentical) {
+  const fs::path d = scratch("extended");
+  ASSERT_EQ(run("run " + tiny + " -o " + d.string() +
+                " --threads 1 --set output.checkpoint_every=30000 --set protocol.shear_duration=0.001"),
+            0);
+  EXPECT_NE(run("run --resume " + d.string() + " --threads 1 --set model.rows=4"), 0);
+  EXPECT_TRUE(fs::is_regular_file(d / "run_summary.json")) << "a refused resume changes nothing";
+  ASSERT_EQ(run("run --resume " + d.string() + " --threads 1 --set protocol.shear_duration=0.002"), 0);
+  const H5File a = H5File::open_read((reference_run() / "timeseries.h5").string());
+  const H5File b = H5File::open_read((d / "timeseries.h5").string());
+  std::size_t compared = 0;
+  for (const std::string& name : a.dataset_names()) {
+    if (name.front() == '_') continue;
+    const auto x = read_double_array(a, name);
+    const auto y = read_double_array(b, name);
+    ASSERT_EQ(x.dims, y.dims) << name;
+    for (std::size_t i = 0; i < x.data.size(); ++i)
+      ASSERT_EQ(x.data[i], y.data[i]) << name << " element " << i;
+    ++compared;
+  }
+  EXPECT_GT(compared, 20u);
+  // The closing checks (the means over the shear steps) as the uninterrupted run's; the wall time aside.
+  auto checks = [](const fs::path& dir) {
+    std::ifstream in(dir / "run_summary.json");
+    std::string line, out;
+    while (std::getline(in, line)) {
+      if (line.find("wall") == std::string::npos) out += line + "\n";
+    }
+    return out;
+  };
+  EXPECT_EQ(checks(d), checks(reference_run()));
+  std::ifstream log(d / "log.txt");
+  std::stringstream text;
+  text << log.rdbuf();
+  EXPECT_NE(text.str().find("the shear phase goes on"), std::string::npos);
+  std::ifstream config(d / "config.toml");
+  std::stringstream toml;
+  toml << config.rdbuf();
+  EXPECT_NE(toml.str().find("shear_duration = 0.002"), std::string::npos) << toml.str();
+  fs::remove_all(d);
+}
+
 }  // namespace

@@ -334,6 +334,94 @@ TEST(Sweep, InterruptedSweepResumesOnlyTheRest) {
   fs::remove(first_log);
 }
 
+// `gouge sweep --resume DIR --set protocol.shear_duration=T`: every case goes on to the longer shear
+// (a finished one from the checkpoint at its end) and equals a sweep run with T from the start, bit
+// for bit; the manifest records the new and the previous settings, and a sweep interrupted while it
+// goes on finishes the cases that had not yet taken the new setting.
+TEST(Sweep, ResumedWithALongerShearEqualsTheLongerSweep) {
+  const fs::path dir = scratch("extend");
+  const fs::path longer = scratch("longer");
+  const std::string common = sets({"protocol.consolidation_velocity=0.4", "protocol.load_ramp_time=2e-4",
+                                   "output.checkpoint_every=20000"});
+  const std::string loads = " --set protocol.normal_load=20e3,28e3";
+  // --fixed-threads throughout: a case widened to 2 threads adds its energy sums in another order.
+  // The sweep's exit status: 1 when a case's closing checks failed (the shortened consolidation
+  // overshoots its stress at some loads), which is not what is tested here.
+  auto expected_status = [](const fs::path& sweep) {
+    return checks_passed(sweep / "normal_load=20e3") && checks_passed(sweep / "normal_load=28e3") ? 0 : 1;
+  };
+  Result r = gouge_cmd("sweep " + tiny + loads + common +
+                       " --set protocol.shear_duration=5e-4 --jobs 2 --fixed-threads -o " + dir.string());
+  ASSERT_EQ(r.status, expected_status(dir)) << r.output;
+  const std::size_t short_rows =
+      read_double_array(H5File::open_read((dir / "normal_load=28e3" / "timeseries.h5").string()), "time")
+          .data.size();
+
+  // Not continuable: refused before anything changes.
+  r = gouge_cmd("sweep --resume " + dir.string() + " --set protocol.normal_load=36e3");
+  EXPECT_EQ(r.status, 1);
+  EXPECT_NE(r.output.find("only protocol.shear_duration may change"), std::string::npos) << r.output;
+  r = gouge_cmd("sweep --resume " + dir.string() + " --set protocol.shear_duration=1e-3,2e-3");
+  EXPECT_EQ(r.status, 1);
+  EXPECT_NE(r.output.find("takes one value of protocol.shear_duration, not a list"), std::string::npos)
+      << r.output;
+
+  const fs::path before = scratch("extend_before");
+  fs::copy(dir / "normal_load=20e3", before, fs::copy_options::recursive);
+  r = gouge_cmd("sweep --resume " + dir.string() +
+                " --set protocol.shear_duration=1.5e-3 --jobs 2 --fixed-threads");
+  std::printf("%s", r.output.c_str());
+  ASSERT_EQ(r.status, expected_status(dir)) << r.output;
+  EXPECT_EQ(count(r.output, "goes on with --set protocol.shear_duration=1.5e-3"), 2u) << r.output;
+  // One case taken back to where it was before it went on (as a sweep stopped before that case had
+  // started would leave it): the sweep resumed without --set takes it on to the new setting.
+  fs::remove_all(dir / "normal_load=20e3");
+  fs::copy(before, dir / "normal_load=20e3", fs::copy_options::recursive);
+  fs::remove_all(before);
+  r = gouge_cmd("sweep --resume " + dir.string() + " --fixed-threads");
+  std::printf("%s", r.output.c_str());
+  ASSERT_EQ(r.status, expected_status(dir)) << r.output;
+  EXPECT_EQ(count(r.output, "goes on with --set protocol.shear_duration=1.5e-3"), 1u) << r.output;
+  EXPECT_NE(r.output.find("1 finished, 1 to resume, 0 to start"), std::string::npos) << r.output;
+  const std::string manifest = read_file(dir / "sweep.json");
+  EXPECT_NE(manifest.find("\"overrides\": [\"protocol.normal_load=20e3,28e3\", "
+                          "\"protocol.consolidation_velocity=0.4\", \"protocol.load_ramp_time=2e-4\", "
+                          "\"output.checkpoint_every=20000\", \"protocol.shear_duration=1.5e-3\"]"),
+            std::string::npos)
+      << manifest;
+  EXPECT_NE(manifest.find("\"previous_overrides\": [\"protocol.normal_load=20e3,28e3\""), std::string::npos)
+      << manifest;
+  EXPECT_EQ(count(manifest, "\"status\": \"finished\"") + count(manifest, "\"status\": \"checks_failed\""),
+            2u)
+      << manifest;
+
+  // Against the sweep with 1.5e-3 s of shear from the start.
+  r = gouge_cmd("sweep " + tiny + loads + common +
+                " --set protocol.shear_duration=1.5e-3 --jobs 2 --fixed-threads -o " + longer.string());
+  ASSERT_EQ(r.status, expected_status(longer)) << r.output;
+  for (const char* c : {"normal_load=20e3", "normal_load=28e3"}) {
+    const std::size_t compared = compare_bitwise(dir / c / "timeseries.h5", longer / c / "timeseries.h5");
+    std::printf("%s extended against the longer sweep: %zu datasets equal bit for bit\n", c, compared);
+    EXPECT_GT(compared, 20u);
+    EXPECT_EQ(resolved_config(dir / c), resolved_config(longer / c)) << c;
+  }
+  const std::size_t rows =
+      read_double_array(H5File::open_read((dir / "normal_load=28e3" / "timeseries.h5").string()), "time")
+          .data.size();
+  EXPECT_GT(rows, short_rows + 10);
+
+  // Resumed again with nothing to do; with the same setting again, also nothing.
+  r = gouge_cmd("sweep --resume " + dir.string() + " --fixed-threads");
+  EXPECT_EQ(r.status, expected_status(dir)) << r.output;
+  EXPECT_NE(r.output.find("2 finished, 0 to resume, 0 to start"), std::string::npos) << r.output;
+  r = gouge_cmd("sweep --resume " + dir.string() + " --set protocol.shear_duration=1.5e-3");
+  EXPECT_EQ(r.status, expected_status(dir)) << r.output;
+  EXPECT_NE(r.output.find("is already the sweep's setting"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("2 finished, 0 to resume, 0 to start"), std::string::npos) << r.output;
+  fs::remove_all(dir);
+  fs::remove_all(longer);
+}
+
 TEST(Sweep, BadValueIsRefusedBeforeAnyCaseStarts) {
   const fs::path dir = scratch("bad");
   const Result r = gouge_cmd("sweep " + wave_bar + " --set pulse.velocity=0.01,-0.02 -o " + dir.string());
@@ -459,7 +547,10 @@ TEST(Sweep, RefusesADirectoryOfAnotherSweep) {
       << r.output;
   r = gouge_cmd("sweep --resume " + dir.string() + " --set model.nx=100");
   EXPECT_EQ(r.status, 1);
-  EXPECT_NE(r.output.find("--set is not allowed"), std::string::npos) << r.output;
+  EXPECT_NE(
+      r.output.find("--set model.nx=100 is not allowed with it (only protocol.shear_duration may change"),
+      std::string::npos)
+      << r.output;
   // The configuration file edited since: a change to the swept key does not matter, any other does.
   auto edit = [&](const std::string& from, const std::string& to) {
     std::string text = read_file(config);

@@ -421,8 +421,9 @@ struct SweepCase {
   Status status = Status::pending;
   Start start = Start::fresh;
   std::optional<int> exit_status;
-  std::string failure;  // why it failed, for the report
-  double wall_s = 0.0;  // of the last attempt in this sweep process
+  std::string failure;        // why it failed, for the report
+  double wall_s = 0.0;        // of its last attempt (recorded by an earlier sweep process, or this one)
+  double wall_total_s = 0.0;  // of all its attempts since it last started from scratch
   pid_t pid = -1;
   Clock::time_point started;
   int threads = 0;   // of the running process
@@ -654,6 +655,7 @@ void write_manifest(const Sweep& s) {
     if (!c.failure.empty()) j["failure"] = c.failure;
     j["log"] = (fs::path("logs") / (c.name + ".log")).string();
     if (c.wall_s > 0.0) j["wall_time_s"] = c.wall_s;
+    if (c.wall_total_s > 0.0) j["wall_time_total_s"] = c.wall_total_s;
     if (c.threads > 0) j["threads"] = c.threads;  // of its last process in this sweep
     m["cases"].push_back(std::move(j));
   }
@@ -912,6 +914,7 @@ void log_progress(const Sweep& s, bool details) {
 void finish_case(const Sweep& s, SweepCase& c, int raw, bool stopping) {
   c.pid = -1;
   c.wall_s = std::chrono::duration<double>(Clock::now() - c.started).count();
+  c.wall_total_s += c.wall_s;
   const std::string log = log_path(s, c).string();
   if (WIFEXITED(raw)) {
     const int code = WEXITSTATUS(raw);
@@ -1271,6 +1274,19 @@ int command_sweep(const SweepOptions& o) {
     s.previous.clear();
   }
   for (SweepCase& c : s.cases) inspect(s.dir, c);
+  // The wall times recorded by earlier sweep processes; a case that starts from scratch again
+  // counts from zero.
+  if (const JsonValue* cases = recorded ? recorded->get("cases") : nullptr) {
+    for (std::size_t i = 0; i < s.cases.size() && i < cases->items.size(); ++i) {
+      SweepCase& c = s.cases[i];
+      if (c.start != Start::resume && c.status != Status::finished && c.status != Status::checks_failed)
+        continue;
+      const JsonValue* last = cases->items[i].get("wall_time_s");
+      const JsonValue* total = cases->items[i].get("wall_time_total_s");
+      if (last != nullptr) c.wall_s = last->number;
+      c.wall_total_s = total != nullptr ? total->number : c.wall_s;
+    }
+  }
   if (!log_to_file((s.dir / "sweep.log").string(), true))
     fail("cannot write '{}'", (s.dir / "sweep.log").string());
   struct CloseLogs {

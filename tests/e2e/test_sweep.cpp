@@ -418,6 +418,21 @@ TEST(Sweep, ResumedWithALongerShearEqualsTheLongerSweep) {
   EXPECT_EQ(r.status, expected_status(dir)) << r.output;
   EXPECT_NE(r.output.find("is already the sweep's setting"), std::string::npos) << r.output;
   EXPECT_NE(r.output.find("2 finished, 0 to resume, 0 to start"), std::string::npos) << r.output;
+  // The wall times survive the sweep processes: each case's total holds its first run and the
+  // extension, more than its last attempt.
+  const std::string last = read_file(dir / "sweep.json");
+  for (const char* c : {"normal_load=20e3", "normal_load=28e3"}) {
+    const auto at = last.find(std::string("\"name\": \"") + c + "\"");
+    ASSERT_NE(at, std::string::npos) << last;
+    const auto w = last.find("\"wall_time_s\": ", at);
+    const auto t = last.find("\"wall_time_total_s\": ", at);
+    ASSERT_NE(w, std::string::npos) << last;
+    ASSERT_NE(t, std::string::npos) << last;
+    const double wall = std::stod(last.substr(w + 15));
+    const double total = std::stod(last.substr(t + 21));
+    EXPECT_GT(wall, 0.0) << c;
+    EXPECT_GT(total, wall) << c << ": " << last;
+  }
   fs::remove_all(dir);
   fs::remove_all(longer);
 }

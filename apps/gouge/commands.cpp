@@ -270,10 +270,10 @@ int command_run(const RunOptions& o) {
     }
     if (c->finished(state)) {
       logger()->warn(
-          "the run in '{}' had already finished (phase '{}' at t = {:.6g} s): nothing is left to step. A "
-          "finished run is not extended by a longer duration in its config.toml; run the case again, or "
-          "resume from a checkpoint written before the end (Ctrl-C writes one)",
-          dir.string(), c->phase(state), state.time);
+          "the run in '{}' had already finished (phase '{}' at t = {:.6g} s): nothing is left to step. To "
+          "shear for longer: gouge run --resume {} --set protocol.shear_duration=T (T in seconds of shear, "
+          "more than the run's)",
+          dir.string(), c->phase(state), state.time, dir.string());
     }
   }
   c->start(stepper, state);

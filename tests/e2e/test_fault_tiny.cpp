@@ -176,7 +176,7 @@ TEST(FaultTiny, KilledAndResumedRunIsBitIdentical) {
   }
 
   // Resumed again, from the checkpoint written at its end: nothing is stepped, and the log says
-  // why (a longer duration written into its config.toml would not extend it).
+  // why (and how to shear for longer).
   ASSERT_EQ(run("run --resume " + d.string() + " --threads 1"), 0);
   std::ifstream log(d / "log.txt");
   std::stringstream text;

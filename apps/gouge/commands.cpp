@@ -405,13 +405,17 @@ int command_run(const RunOptions& o) {
   if (c->snapshot_every > 0) snapshot("final");
   if (c->checkpoint_every > 0) checkpoint();
   const EnergySample& last = stepper.last_sample();
+  // In a sheared model the work flows through into dissipation: the residual against what was
+  // dissipated says more than against the energy held at any one time.
+  const double dissipated =
+      last.ledger.damping_dissipation + last.ledger.viscous_dissipation + last.ledger.contact_dissipation;
   logger()->info(
       "energy: kinetic {:.6e} J, strain {:.6e} J, contact {:.6e} J, work in {:.6e} J, dissipated {:.6e} J, "
-      "balance residual {:.3e} J ({:.2e} of the largest total energy)",
+      "balance residual {:.3e} J ({:.2e} of the largest total energy, {:.2e} of the energy dissipated)",
       last.kinetic, last.strain, last.contact_potential,
-      last.ledger.external_work + last.ledger.constraint_work,
-      last.ledger.damping_dissipation + last.ledger.viscous_dissipation + last.ledger.contact_dissipation,
-      last.balance_residual, max_total > 0.0 ? last.balance_residual / max_total : 0.0);
+      last.ledger.external_work + last.ledger.constraint_work, dissipated, last.balance_residual,
+      max_total > 0.0 ? last.balance_residual / max_total : 0.0,
+      dissipated > 0.0 ? last.balance_residual / dissipated : 0.0);
   const std::vector<CheckResult> checks = c->finish(state);
   bool ok = true;
   for (const CheckResult& r : checks) {

@@ -245,6 +245,16 @@ int command_run(const RunOptions& o) {
   const fs::path series_path = dir / "timeseries.h5";
   std::uint64_t rows = 0, snapshots = 0;
   if (resume) {
+    if (!fs::exists(checkpoint_path)) {
+      fail(
+          "no checkpoint at '{}' to go on from: a run writes one every output.checkpoint_every steps, at its "
+          "end when that is > 0, and when interrupted (SIGINT, SIGTERM){}",
+          checkpoint_path.string(),
+          extended.empty()
+              ? ""
+              : "; to shear a finished run for longer, run it with output.checkpoint_every > 0 (the "
+                "mini and paper presets have it; the tiny preset's is 0)");
+    }
     Checkpoint cp = read_checkpoint(checkpoint_path.string());
     if (cp.model_hash != hash) {
       fail(

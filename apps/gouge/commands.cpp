@@ -186,6 +186,13 @@ void write_text(const fs::path& path, const std::string& text) {
 
 }  // namespace
 
+bool is_continuable(const std::string& assignment) {
+  std::string key = assignment.substr(0, assignment.find('='));
+  key.erase(0, key.find_first_not_of(" \t"));
+  key.erase(key.find_last_not_of(" \t") + 1);
+  return std::find(continuable_keys.begin(), continuable_keys.end(), key) != continuable_keys.end();
+}
+
 int command_run(const RunOptions& o) {
   set_threads(o.threads);
   const bool resume = !o.resume_dir.empty();
@@ -196,10 +203,7 @@ int command_run(const RunOptions& o) {
   std::string extended;
   if (resume && !o.overrides.empty()) {
     for (const std::string& s : o.overrides) {
-      std::string key = s.substr(0, s.find('='));
-      key.erase(0, key.find_first_not_of(" \t"));
-      key.erase(key.find_last_not_of(" \t") + 1);
-      if (std::find(continuable_keys.begin(), continuable_keys.end(), key) == continuable_keys.end()) {
+      if (!is_continuable(s)) {
         fail(
             "--resume continues a run as configured: --set {} is not allowed with it (only {} may change "
             "when a run goes on)",

@@ -19,6 +19,8 @@ struct RunOptions {
 // The configuration keys that may change when a run goes on (`gouge run --resume DIR --set key=value`,
 // `gouge sweep --resume DIR --set key=value`): they change neither the model nor the steps done.
 inline const std::vector<std::string> continuable_keys = {"protocol.shear_duration"};
+// Whether a `key=value` assignment sets one of continuable_keys (the key with its blanks trimmed).
+bool is_continuable(const std::string& assignment);
 
 int command_info(const RunOptions& options);
 int command_run(const RunOptions& options);

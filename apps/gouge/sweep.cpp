@@ -569,9 +569,7 @@ void inspect(const fs::path& sweep_dir, SweepCase& c) {
       c.status = Status::interrupted;
       c.start = Start::resume;
       for (const std::string& o : c.overrides) {
-        if (std::find(continuable_keys.begin(), continuable_keys.end(), o.substr(0, o.find('='))) !=
-            continuable_keys.end())
-          c.extend.push_back(o);
+        if (is_continuable(o)) c.extend.push_back(o);
       }
     } else {
       logger()->warn("sweep: case {} holds no checkpoint.h5 to go on from: it runs again from the start",
@@ -1211,7 +1209,7 @@ int command_sweep(const SweepOptions& o) {
   for (const std::string& e : extension) {
     const auto eq = e.find('=');
     const std::string key = eq == std::string::npos ? std::string() : trim(std::string_view(e).substr(0, eq));
-    if (std::find(continuable_keys.begin(), continuable_keys.end(), key) == continuable_keys.end()) {
+    if (!is_continuable(e)) {
       fail(
           "--resume without CONFIG continues the sweep as recorded in {}: --set {} is not allowed with it "
           "(only {} may change when a sweep goes on)",

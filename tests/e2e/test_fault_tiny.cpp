@@ -49,6 +49,23 @@ const fs::path& reference_run() {
   return dir;
 }
 
+// Every dataset of two runs' time series, bit for bit (the first difference fails the test);
+// `compared`: how many datasets.
+void compare_bitwise(const fs::path& run_a, const fs::path& run_b, std::size_t& compared) {
+  const H5File a = H5File::open_read((run_a / "timeseries.h5").string());
+  const H5File b = H5File::open_read((run_b / "timeseries.h5").string());
+  compared = 0;
+  for (const std::string& name : a.dataset_names()) {
+    if (name.front() == '_') continue;
+    const auto x = read_double_array(a, name);
+    const auto y = read_double_array(b, name);
+    ASSERT_EQ(x.dims, y.dims) << name;
+    for (std::size_t i = 0; i < x.data.size(); ++i)
+      ASSERT_EQ(x.data[i], y.data[i]) << name << " element " << i;
+    ++compared;
+  }
+}
+
 // One run (about 110,000 steps) checked for the protocol, the files and the snapshots.
 TEST(FaultTiny, ProtocolHoldsTheLoadsAndFilesAreReadable) {
   const H5File f = H5File::open_read((reference_run() / "timeseries.h5").string());
@@ -156,23 +173,14 @@ TEST(FaultTiny, KilledAndResumedRunIsBitIdentical) {
   ASSERT_EQ(run("run --resume " + d.string() + " --threads 1"), 0);
   std::size_t rows = 0;
   {
-    const H5File a = H5File::open_read((reference_run() / "timeseries.h5").string());
-    const H5File b = H5File::open_read((d / "timeseries.h5").string());
     std::size_t compared = 0;
-    for (const std::string& name : a.dataset_names()) {
-      if (name.front() == '_') continue;
-      const auto x = read_double_array(a, name);
-      const auto y = read_double_array(b, name);
-      ASSERT_EQ(x.dims, y.dims) << name;
-      for (std::size_t i = 0; i < x.data.size(); ++i) {
-        ASSERT_EQ(x.data[i], y.data[i]) << name << " element " << i;
-      }
-      ++compared;
-    }
+    compare_bitwise(reference_run(), d, compared);
+    if (HasFatalFailure()) return;
     std::printf("compared %zu datasets of %zu rows bit for bit\n", compared,
-                read_double_array(a, "time").data.size());
+                read_double_array(H5File::open_read((reference_run() / "timeseries.h5").string()), "time")
+                    .data.size());
     EXPECT_GT(compared, 20u);
-    rows = read_double_array(b, "time").data.size();
+    rows = read_double_array(H5File::open_read((d / "timeseries.h5").string()), "time").data.size();
   }
 
   // Resumed again, from the checkpoint written at its end: nothing is stepped, and the log says
@@ -197,18 +205,9 @@ TEST(FaultTiny, FinishedRunExtendedByALongerShearIsBitIdentical) {
   EXPECT_NE(run("run --resume " + d.string() + " --threads 1 --set model.rows=4"), 0);
   EXPECT_TRUE(fs::is_regular_file(d / "run_summary.json")) << "a refused resume changes nothing";
   ASSERT_EQ(run("run --resume " + d.string() + " --threads 1 --set protocol.shear_duration=0.002"), 0);
-  const H5File a = H5File::open_read((reference_run() / "timeseries.h5").string());
-  const H5File b = H5File::open_read((d / "timeseries.h5").string());
   std::size_t compared = 0;
-  for (const std::string& name : a.dataset_names()) {
-    if (name.front() == '_') continue;
-    const auto x = read_double_array(a, name);
-    const auto y = read_double_array(b, name);
-    ASSERT_EQ(x.dims, y.dims) << name;
-    for (std::size_t i = 0; i < x.data.size(); ++i)
-      ASSERT_EQ(x.data[i], y.data[i]) << name << " element " << i;
-    ++compared;
-  }
+  compare_bitwise(reference_run(), d, compared);
+  if (HasFatalFailure()) return;
   EXPECT_GT(compared, 20u);
   // The closing checks (the means over the shear steps) as the uninterrupted run's; the wall time aside.
   auto checks = [](const fs::path& dir) {

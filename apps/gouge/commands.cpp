@@ -186,18 +186,61 @@ void write_text(const fs::path& path, const std::string& text) {
 
 }  // namespace
 
-bool is_continuable(const std::string& assignment) {
+namespace {
+
+std::string assigned_key(const std::string& assignment) {
   std::string key = assignment.substr(0, assignment.find('='));
   key.erase(0, key.find_first_not_of(" \t"));
   key.erase(key.find_last_not_of(" \t") + 1);
+  return key;
+}
+
+}  // namespace
+
+bool is_continuable(const std::string& assignment) {
+  const std::string key = assigned_key(assignment);
   return std::find(continuable_keys.begin(), continuable_keys.end(), key) != continuable_keys.end();
+}
+
+bool is_forkable(const std::string& assignment) {
+  const std::string key = assigned_key(assignment);
+  return std::find(forkable_keys.begin(), forkable_keys.end(), key) != forkable_keys.end();
 }
 
 int command_run(const RunOptions& o) {
   set_threads(o.threads);
   const bool resume = !o.resume_dir.empty();
+  // A fork is a new run that starts from another run's checkpoint, with other numerics or output
+  // from there on (a finer dt or denser records through one slip, say); the source is not touched.
+  const bool forked = !o.fork_dir.empty();
+  const fs::path source(forked ? o.fork_dir : o.resume_dir);
   const fs::path dir(resume ? o.resume_dir : o.output_dir);
-  Config config = resume ? Config::from_file((dir / "config.toml").string()) : load_config(o);
+  if (forked && !fs::exists(source / "config.toml")) {
+    fail("--fork {}: no config.toml there (give a gouge run directory)", source.string());
+  }
+  if (forked && fs::exists(dir) && fs::equivalent(dir, source)) {
+    fail("--fork {} -o {}: the fork needs a directory of its own (to go on in place: --resume)",
+         source.string(), dir.string());
+  }
+  Config config = resume || forked ? Config::from_file((source / "config.toml").string()) : load_config(o);
+  if (forked && !fs::exists(source / "checkpoint.h5")) {
+    fail(
+        "--fork {}: no checkpoint.h5 there to start from (a run writes one every output.checkpoint_every "
+        "steps, "
+        "at its end when that is > 0, and when interrupted)",
+        source.string());
+  }
+  if (forked) {
+    for (const std::string& s : o.overrides) {
+      if (!is_forkable(s)) {
+        fail(
+            "--fork starts from the source run's state: --set {} is not allowed with it (only {} may change: "
+            "the numerics and the output, not the model or its loads)",
+            s, fmt::join(forkable_keys, ", "));
+      }
+      config.apply_override(s);
+    }
+  }
   // A resumed run may change only what does not touch the model or the steps already done: a
   // longer (or shorter) shear extends (or ends) it as if it had been configured so from the start.
   std::string extended;
@@ -227,14 +270,18 @@ int command_run(const RunOptions& o) {
       fs::remove_all(dir);
     }
     fs::create_directories(dir);
-    write_text(dir / "config.toml", fmt::format("# resolved configuration written by gouge {} from {}\n{}",
-                                                version_string, o.config_path, config.resolved_toml()));
+    const std::string origin =
+        forked ? fmt::format("(gouge run --fork {}{}{})", source.string(),
+                             o.overrides.empty() ? "" : " --set ", fmt::join(o.overrides, " --set "))
+               : fmt::format("from {}", o.config_path);
+    write_text(dir / "config.toml", fmt::format("# resolved configuration written by gouge {} {}\n{}",
+                                                version_string, origin, config.resolved_toml()));
   }
   if (!log_to_file((dir / "log.txt").string(), resume)) fail("cannot write '{}'", (dir / "log.txt").string());
   Model& model = c->model;
   const StableStep st = element_stable_time_step(model);
-  logger()->info("gouge {} {} case '{}': {}", version_string, resume ? "resuming" : "running", c->name(),
-                 c->description());
+  logger()->info("gouge {} {} case '{}': {}", version_string,
+                 resume ? "resuming" : (forked ? "forking" : "running"), c->name(), c->description());
   logger()->info(
       "{} nodes, {} 3-node and {} 6-node elements; dt = {:.4g} s (element limit {:.4g} s); {} threads",
       model.mesh.node_count(), model.mesh.tri3.size(), model.mesh.tri6.size(), c->dt, st.dt,
@@ -248,6 +295,37 @@ int command_run(const RunOptions& o) {
   const fs::path checkpoint_path = dir / "checkpoint.h5";
   const fs::path series_path = dir / "timeseries.h5";
   std::uint64_t rows = 0, snapshots = 0;
+  double forked_dt = 0.0;  // the source's dt (a fork)
+  if (forked) {
+    const fs::path from = source / "checkpoint.h5";
+    Checkpoint cp = read_checkpoint(from.string());
+    if (cp.model_hash != hash) {
+      fail(
+          "checkpoint '{}' belongs to another model (hash {} != {}): the source's config.toml or gouge "
+          "changed",
+          from.string(), cp.model_hash, hash);
+    }
+    forked_dt = cp.stepper.get_double("stepper_dt");
+    state = std::move(cp.state);
+    stepper.restore(cp.stepper, true);
+    c->restore(cp.case_state);
+    logger()->info(
+        "forked from {} at step {} (t = {:.6g} s, phase '{}'){}", from.string(), state.step, state.time,
+        c->phase(state),
+        o.overrides.empty() ? "" : fmt::format(" with --set {}", fmt::join(o.overrides, " --set ")));
+    if (forked_dt != c->dt) {
+      logger()->info(
+          "dt {:.4g} s -> {:.4g} s: the half-step velocities go on as they are, so their time shifts once by "
+          "{:.3g} s (a perturbation of a (dt_old - dt)/2 in the velocity)",
+          forked_dt, c->dt, 0.5 * (forked_dt - c->dt));
+    }
+    if (c->finished(state)) {
+      logger()->warn(
+          "the source run had finished (phase '{}' at t = {:.6g} s): nothing is left to step unless the fork "
+          "sets a longer protocol.shear_duration",
+          c->phase(state), state.time);
+    }
+  }
   if (resume) {
     if (!fs::exists(checkpoint_path)) {
       fail(
@@ -297,6 +375,12 @@ int command_run(const RunOptions& o) {
   if (!extended.empty()) ts.file().set_string_attribute("config", config.resolved_toml());
   if (!resume) {
     H5File& file = ts.file();
+    if (forked) {
+      file.set_string_attribute("forked_from", fs::absolute(source).string());
+      file.set_int_attribute("fork_step", static_cast<std::int64_t>(state.step));
+      file.set_double_attribute("fork_time", state.time);
+      file.set_double_attribute("fork_source_dt", forked_dt);
+    }
     file.set_string_attribute("case", c->name());
     file.set_string_attribute("config", config.resolved_toml());
     file.set_double_attribute("dt", c->dt);
@@ -374,7 +458,7 @@ int command_run(const RunOptions& o) {
   Progress progress(c->total_steps, c->dt, o.progress_every);
   double max_total = 0.0;
   std::string last_phase = c->phase(state);
-  if (!resume && c->snapshot_every > 0) snapshot("initial");
+  if (!resume && c->snapshot_every > 0) snapshot(forked ? "fork" : "initial");
   (void)snapshots;
   try {
     while (!c->finished(state)) {

@@ -38,8 +38,12 @@ int main(int argc, char** argv) {
                                      "continue the run in this directory from its checkpoint.h5")
                          ->check(CLI::ExistingDirectory);
   run_resume->excludes(run_config)->excludes(run_output);
-  run_config->needs(run_output);
-  run_output->needs(run_config);
+  auto* run_fork =
+      run->add_option("--fork", run_opts.fork_dir,
+                      "start a new run (-o DIR) from this run directory's checkpoint.h5, with "
+                      "--set for the numerics and output only (time.dt, output.record_every, ...)")
+          ->check(CLI::ExistingDirectory);
+  run_fork->excludes(run_config)->excludes(run_resume);
   run->add_option("--set", run_opts.overrides, "override a configuration key: --set section.key=value");
   run->add_flag("--overwrite", run_opts.overwrite, "replace the run directory if it exists");
   info->add_option("--threads", info_opts.threads,
@@ -101,8 +105,11 @@ int main(int argc, char** argv) {
     gouge::set_log_level(log_level);
     if (*info) return gouge::command_info(info_opts);
     if (*run) {
-      if (run_opts.resume_dir.empty() && run_opts.config_path.empty()) {
-        std::fprintf(stderr, "gouge run: give CONFIG -o DIR, or --resume DIR\n");
+      const bool from_config = !run_opts.config_path.empty(), forking = !run_opts.fork_dir.empty();
+      const bool has_output = !run_opts.output_dir.empty();
+      if ((from_config || forking) != has_output ||
+          (run_opts.resume_dir.empty() && !from_config && !forking)) {
+        std::fprintf(stderr, "gouge run: give CONFIG -o DIR, --resume DIR, or --fork SOURCE_DIR -o DIR\n");
         return 1;
       }
       return gouge::command_run(run_opts);

@@ -230,4 +230,63 @@ TEST(FaultTiny, FinishedRunExtendedByALongerShearIsBitIdentical) {
   fs::remove_all(d);
 }
 
+// A fork starts a new run directory from another run's checkpoint. Without changes it goes on as
+// the source would have: its rows are the uninterrupted run's from the fork on, bit for bit. With
+// half the time step (and records at the same 20 us) the energy balance still closes across the
+// change: the residual grows by less than 1e-4 of the work done in the fork's window. Model keys
+// and a fork into its own source are refused.
+TEST(FaultTiny, ForkGoesOnAsItsSourceOrWithAnotherTimeStep) {
+  const fs::path src = scratch("fork_source");
+  ASSERT_EQ(run("run " + tiny + " -o " + src.string() +
+                " --threads 1 --set output.checkpoint_every=30000 --set protocol.shear_duration=0.001"),
+            0);
+  const fs::path same = scratch("fork_same"), half = scratch("fork_half"), refused = scratch("fork_refused");
+  EXPECT_NE(run("run --fork " + src.string() + " -o " + refused.string() + " --set model.rows=4"), 0);
+  EXPECT_FALSE(fs::exists(refused)) << "a refused fork writes nothing";
+  EXPECT_NE(run("run --fork " + src.string() + " -o " + src.string()), 0);
+  EXPECT_TRUE(fs::is_regular_file(src / "run_summary.json")) << "a refused fork changes nothing";
+
+  ASSERT_EQ(run("run --fork " + src.string() + " -o " + same.string() +
+                " --threads 1 --set protocol.shear_duration=0.002"),
+            0);
+  const H5File ref = H5File::open_read((reference_run() / "timeseries.h5").string());
+  const H5File fork = H5File::open_read((same / "timeseries.h5").string());
+  const std::int64_t fork_step = fork.int_attribute("fork_step");
+  const auto ref_steps = read_double_array(ref, "step").data;
+  std::size_t first = 0;
+  while (first < ref_steps.size() && ref_steps[first] < static_cast<double>(fork_step)) ++first;
+  std::size_t compared = 0;
+  for (const std::string& name : fork.dataset_names()) {
+    if (name.front() == '_') continue;
+    const auto x = read_double_array(ref, name);
+    const auto y = read_double_array(fork, name);
+    const std::size_t width = x.dims.size() > 1 ? x.dims[1] : 1;
+    ASSERT_EQ(y.data.size(), x.data.size() - first * width) << name;
+    for (std::size_t i = 0; i < y.data.size(); ++i)
+      ASSERT_EQ(y.data[i], x.data[first * width + i]) << name << " element " << i;
+    ++compared;
+  }
+  EXPECT_GT(compared, 20u);
+
+  ASSERT_EQ(run("run --fork " + src.string() + " -o " + half.string() +
+                " --threads 1 --set protocol.shear_duration=0.002 --set time.dt=5e-8 --set "
+                "output.record_every=400"),
+            0);
+  const H5File h = H5File::open_read((half / "timeseries.h5").string());
+  EXPECT_EQ(h.double_attribute("dt"), 5e-8);
+  EXPECT_EQ(h.double_attribute("fork_source_dt"), 1e-7);
+  const auto residual = read_double_array(h, "energy_residual").data;
+  const auto work = read_double_array(h, "external_work").data;
+  const auto constraint = read_double_array(h, "constraint_work").data;
+  ASSERT_GT(residual.size(), 10u);
+  const double window_work = work.back() + constraint.back() - work.front() - constraint.front();
+  std::printf("fork at dt/2: residual growth %.3e J over work %.3e J\n", residual.back() - residual.front(),
+              window_work);
+  EXPECT_GT(window_work, 0.0);
+  EXPECT_LT(std::abs(residual.back() - residual.front()), 1e-4 * window_work);
+  const auto times = read_double_array(h, "time").data;
+  EXPECT_NEAR(times[1] - times[0], 400 * 5e-8, 1e-12);
+  for (const fs::path& d : {src, same, half}) fs::remove_all(d);
+}
+
 }  // namespace

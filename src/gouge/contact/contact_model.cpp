@@ -1149,7 +1149,17 @@ KindPairForces ContactModel::kind_pair_forces() const {
       k.force[kt][kc] += p.force;
       k.force[kc][kt] -= p.force;
       ++k.points[kt][kc];
-      if (kt != kc) ++k.points[kc][kt];
+      k.energy[kt][kc] += p.energy;
+      if (kt != kc) {
+        ++k.points[kc][kt];
+        k.energy[kc][kt] += p.energy;
+      }
+      if (p.energy > k.largest_energy) {
+        k.largest_energy = p.energy;
+        k.largest_lambda = std::min({p.lambda[0], p.lambda[1], p.lambda[2]});
+        k.largest_target_kind = kt;
+        k.largest_contactor_kind = kc;
+      }
     }
   }
   return k;

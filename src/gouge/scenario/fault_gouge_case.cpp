@@ -231,6 +231,15 @@ class FaultGougeCase final : public Case {
         {"top_bar_x", "m", "x displacement of the top bar", 0},
         {"bottom_bar_y", "m", "y displacement of the bottom bar", 0},
         {"contact_points", "", "active contact points", 0},
+        {"contact_energy_grain_grain", "J", "penalty energy of the grain-grain contact points", 0},
+        {"contact_energy_grain_plate", "J", "penalty energy of the grain-plate contact points", 0},
+        {"contact_energy_grain_foam", "J", "penalty energy of the grain-foam contact points", 0},
+        {"contact_energy_plate_foam", "J", "penalty energy of the plate-foam contact points", 0},
+        {"contact_energy_other", "J",
+         "penalty energy of the other contact points (plate-plate, foam-foam, with the bars)", 0},
+        {"contact_energy_largest_point", "J", "the largest penalty energy of one contact point", 0},
+        {"contact_lambda_largest_point", "1",
+         "normalised penetration h/H (lambda_min) of the point with the largest penalty energy", 0},
         {"contact_rebuilds", "", "broad-phase rebuilds so far", 0},
         {"sensor_top_x", "m", "x of the top-row sensors", n},
         {"sensor_top_y", "m", "y of the top-row sensors", n},
@@ -270,6 +279,24 @@ class FaultGougeCase final : public Case {
     v[k++] = {state.x[tb] - model.mesh.x0[tb]};
     v[k++] = {state.y[bb] - model.mesh.y0[bb]};
     v[k++] = {static_cast<double>(contact_->active_point_count())};
+    {
+      const KindPairForces pairs = contact_->kind_pair_forces();
+      constexpr int g = static_cast<int>(BodyKind::grain), pl = static_cast<int>(BodyKind::plate),
+                    fo = static_cast<int>(BodyKind::foam);
+      double all = 0.0;
+      for (int a = 0; a < body_kind_count; ++a) {
+        for (int b = a; b < body_kind_count; ++b) all += pairs.energy[a][b];
+      }
+      const double named[4] = {pairs.energy[g][g], pairs.energy[g][pl], pairs.energy[g][fo],
+                               pairs.energy[pl][fo]};
+      for (double part : named) {
+        v[k++] = {part};
+        all -= part;
+      }
+      v[k++] = {all};
+      v[k++] = {pairs.largest_energy};
+      v[k++] = {pairs.largest_lambda};
+    }
     v[k++] = {static_cast<double>(contact_->rebuilds())};
     auto fill = [&](const std::vector<Index>& nodes, const std::vector<double>& a) {
       std::vector<double> out(nodes.size());

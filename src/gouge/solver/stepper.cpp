@@ -661,14 +661,15 @@ void Stepper::save(Blob& b) const {
   }
 }
 
-void Stepper::restore(const Blob& b) {
+void Stepper::restore(const Blob& b, bool other_dt) {
   auto copy = [&](const char* name, std::vector<double>& to) {
     const auto& from = b.get_doubles(name);
     if (from.size() != to.size())
       fail("checkpoint: '{}' has {} values, the model needs {}", name, from.size(), to.size());
     to = from;
   };
-  if (b.get_double("stepper_dt") != dt_) {
+  const bool same_dt = b.get_double("stepper_dt") == dt_;
+  if (!same_dt && !other_dt) {
     fail("checkpoint: written with dt = {} s, the run has dt = {} s", b.get_double("stepper_dt"), dt_);
   }
   alpha_ = b.get_double("stepper_alpha");
@@ -699,8 +700,8 @@ void Stepper::restore(const Blob& b) {
   // starts at the next step.
   composite_left_ = 0;
   const auto window = b.ints.find("stepper_composite_window");
-  if (window != b.ints.end() && window->second.size() == 2 && window->second[0] == composite_every_ &&
-      composite_every_ > 1) {
+  if (same_dt && window != b.ints.end() && window->second.size() == 2 &&
+      window->second[0] == composite_every_ && composite_every_ > 1) {
     copy("stepper_composite_held_fx", held_fx_);
     copy("stepper_composite_held_fy", held_fy_);
     held_visc_power_ = b.get_double("stepper_composite_visc_power");

@@ -125,7 +125,10 @@ class Stepper {
   // The stepper's restart state (damping, prescribed velocities, rigid-group motion, load factors,
   // reactions of the last step, energy reference), exactly.
   void save(Blob& blob) const;
-  void restore(const Blob& blob);
+  // A checkpoint written with another dt is refused unless `other_dt` (gouge run --fork --set
+  // time.dt): the half-step velocities are then taken as they are, for the new step's half step (a
+  // one-off shift of their time by (dt_old - dt)/2), and a multi-rate window starts afresh.
+  void restore(const Blob& blob, bool other_dt = false);
 
   double strain_energy() const;
   double kinetic_energy_half_step() const;  // from v^{n-1/2}

@@ -223,6 +223,10 @@ int command_run(const RunOptions& o) {
          source.string(), dir.string());
   }
   Config config = resume || forked ? Config::from_file((source / "config.toml").string()) : load_config(o);
+  // A run begun before contact.potential existed (2026-12-20) goes on with the law it was run with.
+  const bool predates_potential =
+      (resume || forked) && config.has("contact") && !config.has("contact.potential");
+  if (predates_potential) config.apply_override("contact.potential=edge");
   if (forked && !fs::exists(source / "checkpoint.h5")) {
     fail(
         "--fork {}: no checkpoint.h5 there to start from (a run writes one every output.checkpoint_every "
@@ -287,6 +291,12 @@ int command_run(const RunOptions& o) {
       model.mesh.node_count(), model.mesh.tri3.size(), model.mesh.tri6.size(), c->dt, st.dt,
       omp_get_max_threads());
   for (const std::string& line : c->info_lines()) logger()->info("{}", line);
+  if (predates_potential) {
+    logger()->info(
+        "{}/config.toml has no contact.potential (the run was begun before it existed): it goes on with "
+        "\"edge\", the penalty energy it was run with{}",
+        source.string(), forked ? " (--set contact.potential=triangle to change it from the fork on)" : "");
+  }
 
   State state = State::at_rest(model);
   Stepper stepper(model, state, c->dt);

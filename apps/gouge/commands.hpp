@@ -23,11 +23,12 @@ inline const std::vector<std::string> continuable_keys = {"protocol.shear_durati
 // Whether a `key=value` assignment sets one of continuable_keys (the key with its blanks trimmed).
 bool is_continuable(const std::string& assignment);
 // The keys a fork may change (`gouge run --fork SRC -o DIR --set key=value`): the numerics (time
-// step, multi-rate plates) and the output from the checkpoint on,
+// step, multi-rate plates, the contact's penalty potential) and the output from the checkpoint on,
 // and the shear's duration; never the model, its loads or the steps done.
 inline const std::vector<std::string> forkable_keys = {"protocol.shear_duration", "time.dt",
                                                        "time.composite_every",    "output.record_every",
-                                                       "output.snapshot_every",   "output.checkpoint_every"};
+                                                       "output.snapshot_every",   "output.checkpoint_every",
+                                                       "contact.potential"};
 bool is_forkable(const std::string& assignment);
 
 int command_info(const RunOptions& options);

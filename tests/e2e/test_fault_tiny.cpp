@@ -234,7 +234,8 @@ TEST(FaultTiny, FinishedRunExtendedByALongerShearIsBitIdentical) {
 // the source would have: its rows are the uninterrupted run's from the fork on, bit for bit. With
 // half the time step (and records at the same 20 us) the energy balance still closes across the
 // change: the residual grows by less than 1e-4 of the work done in the fork's window. Model keys
-// and a fork into its own source are refused.
+// and a fork into its own source are refused. A source without contact.potential goes on with
+// "edge".
 TEST(FaultTiny, ForkGoesOnAsItsSourceOrWithAnotherTimeStep) {
   const fs::path src = scratch("fork_source");
   ASSERT_EQ(run("run " + tiny + " -o " + src.string() +
@@ -286,7 +287,32 @@ TEST(FaultTiny, ForkGoesOnAsItsSourceOrWithAnotherTimeStep) {
   EXPECT_LT(std::abs(residual.back() - residual.front()), 1e-4 * window_work);
   const auto times = read_double_array(h, "time").data;
   EXPECT_NEAR(times[1] - times[0], 400 * 5e-8, 1e-12);
-  for (const fs::path& d : {src, same, half}) fs::remove_all(d);
+
+  // A source begun before contact.potential existed (no such key in its config.toml) goes on with
+  // G18's "edge", the law it was run with.
+  const fs::path legacy = scratch("fork_legacy"), from_legacy = scratch("fork_from_legacy");
+  fs::create_directories(legacy);
+  fs::copy_file(src / "checkpoint.h5", legacy / "checkpoint.h5");
+  {
+    std::ifstream in(src / "config.toml");
+    std::ofstream out(legacy / "config.toml");
+    std::string line;
+    while (std::getline(in, line)) {
+      if (line.rfind("potential =", 0) != 0) out << line << "\n";
+    }
+  }
+  ASSERT_EQ(run("run --fork " + legacy.string() + " -o " + from_legacy.string() +
+                " --threads 1 --set protocol.shear_duration=0.0011"),
+            0);
+  std::ifstream log(from_legacy / "log.txt");
+  std::stringstream text;
+  text << log.rdbuf();
+  EXPECT_NE(text.str().find("has no contact.potential"), std::string::npos) << text.str();
+  std::ifstream config(from_legacy / "config.toml");
+  std::stringstream toml;
+  toml << config.rdbuf();
+  EXPECT_NE(toml.str().find("potential = \"edge\""), std::string::npos);
+  for (const fs::path& d : {src, same, half, legacy, from_legacy}) fs::remove_all(d);
 }
 
 }  // namespace

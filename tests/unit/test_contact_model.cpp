@@ -56,6 +56,7 @@ TEST(ContactModel, NormalForceOfOnePairByHand) {
   const Mesh mesh = hand_pair();
   ContactParams p;
   p.penalty = 1e6;
+  p.potential = ContactPotential::edge;  // G18's law as written (B has three boundary edges)
   p.set_friction_all(0.0);
   const double t = 0.01;
   ContactModel contact(mesh, t, p);
@@ -89,6 +90,7 @@ TEST(ContactModel, PairPenaltySetsTheForceOfItsPairOfKinds) {
   const Mesh mesh = hand_pair();
   ContactParams p;
   p.penalty = 1e6;
+  p.potential = ContactPotential::edge;  // G18's law as written (B has three boundary edges)
   p.set_pair_penalty(BodyKind::grain, BodyKind::plate, 3e6);
   p.set_pair_penalty(BodyKind::grain, BodyKind::grain, 5e6);  // no such contact here
   p.set_friction_all(0.2);
@@ -113,6 +115,7 @@ TEST(ContactModel, SlidingFrictionOpposesTheSlipAtTheCap) {
   const Mesh mesh = hand_pair();
   ContactParams p;
   p.penalty = 1e6;
+  p.potential = ContactPotential::edge;  // G18's law as written (B has three boundary edges)
   p.set_friction_all(0.2);
   const double t = 0.01, dt = 0.1;
   ContactModel contact(mesh, t, p);
@@ -134,6 +137,99 @@ TEST(ContactModel, SlidingFrictionOpposesTheSlipAtTheCap) {
 
 // Random overlapping triangles, random velocities, friction: the contact forces have zero
 // resultant and zero moment about the origin (PHYSICS.md 4.2 item 6), to round-off.
+// The work of the penalty force on a target point taken round a closed path through a contactor
+// triangle whose heights differ (4 over its left edge, 1 over its bottom edge): in over the bottom
+// edge to a depth lambda* = y, across to the left, out over the left edge. With
+// contact.potential = "edge" (G18) the energy's height changes from 1 to 4 where the contacting
+// edge changes (on the line y = x/4, at lambda*), so the point gains (1/2) A E_p t lambda*^2 (4 - 1)
+// per round; with "triangle" the energy is continuous and the round's work is zero (both to the
+// quadrature's error of the path's steps).
+double closed_path_work(ContactPotential potential, double& expected_edge) {
+  Mesh mesh;
+  const double r = 2e-3;  // a small target triangle: its points all go round nearly the same path
+  mesh.add_body("A", BodyKind::grain, 0, single_triangle({1.0, -0.05}, {1.0 + r, -0.05}, {1.0, -0.05 + r}));
+  mesh.add_body("B", BodyKind::plate, 0, single_triangle({0.0, 0.0}, {4.0, 0.0}, {0.0, 1.0}));
+  mesh.finalize();
+  ContactParams p;
+  p.penalty = 1e6;
+  p.points_per_edge = 1;
+  p.set_friction_all(0.0);
+  p.potential = potential;
+  const double t = 0.01;
+  ContactModel contact(mesh, t, p);
+  Arrays a(mesh);
+  const std::vector<Vec2> corners = {{0.0, 0.0}, {0.0, 0.2}, {-1.05, 0.2}, {-1.05, 0.0}, {0.0, 0.0}};
+  // Points of A's edges and their tributary lengths at the start (A moves rigidly).
+  expected_edge = 0.0;
+  for (Index e = mesh.bodies[0].edge_begin; e < mesh.bodies[0].edge_end; ++e) {
+    const BoundaryEdge& be = mesh.boundary_edges[e];
+    const Vec2 mid = 0.5 * (mesh.reference(be.a) + mesh.reference(be.b));
+    const double lambda_star = mid.y + 0.2;  // its depth on the path's top leg
+    expected_edge += 0.5 * norm(mesh.reference(be.b) - mesh.reference(be.a)) * p.penalty * t * lambda_star *
+                     lambda_star * (4.0 - 1.0);
+  }
+  auto force_on_a = [&](Vec2 shift) {
+    for (Index v = 0; v < 3; ++v) {
+      a.x[v] = mesh.x0[v] + shift.x;
+      a.y[v] = mesh.y0[v] + shift.y;
+    }
+    a.zero_forces();
+    contact.evaluate(a.view(), 1e-3);
+    return Vec2{a.fx[0] + a.fx[1] + a.fx[2], a.fy[0] + a.fy[1] + a.fy[2]};
+  };
+  double work = 0.0;
+  const int steps = 20000;  // per leg
+  Vec2 f = force_on_a(corners[0]);
+  for (std::size_t leg = 0; leg + 1 < corners.size(); ++leg) {
+    for (int k = 1; k <= steps; ++k) {
+      const Vec2 from =
+          corners[leg] + (static_cast<double>(k - 1) / steps) * (corners[leg + 1] - corners[leg]);
+      const Vec2 to = corners[leg] + (static_cast<double>(k) / steps) * (corners[leg + 1] - corners[leg]);
+      const Vec2 g = force_on_a(to);
+      work += 0.5 * dot(f + g, to - from);  // trapezoidal rule
+      f = g;
+    }
+  }
+  return work;
+}
+
+TEST(ContactModel, TrianglePotentialDoesNoWorkRoundAClosedPath) {
+  double expected = 0.0;
+  const double edge = closed_path_work(ContactPotential::edge, expected);
+  const double triangle = closed_path_work(ContactPotential::triangle, expected);
+  std::printf("work round the path: edge %.6e J (by hand %.6e J), triangle %.3e J\n", edge, expected,
+              triangle);
+  EXPECT_NEAR(edge, expected, 2e-3 * expected);
+  EXPECT_LT(std::abs(triangle), 2e-3 * expected);
+}
+
+// A shallow contact, a triangle pressed 0.01 into the bottom edge of a meshed block (contactor
+// triangles with one boundary edge): "triangle" gives G18's force and energy, to rounding.
+TEST(ContactModel, TrianglePotentialIsG18sForShallowContacts) {
+  Mesh mesh;
+  mesh.add_body("A", BodyKind::grain, 0, single_triangle({1.45, 0.01}, {1.2, 0.01}, {1.325, -0.4}));
+  mesh.add_body("B", BodyKind::plate, 0, rectangle_tri3(4.0, 2.0, 4, 2));
+  mesh.finalize();
+  std::vector<double> fy[2];
+  double energy[2] = {0.0, 0.0};
+  for (int k = 0; k < 2; ++k) {
+    ContactParams p;
+    p.penalty = 1e6;
+    p.set_friction_all(0.0);
+    p.potential = k == 0 ? ContactPotential::edge : ContactPotential::triangle;
+    ContactModel contact(mesh, 0.01, p);
+    Arrays a(mesh);
+    contact.evaluate(a.view(), 1e-3);
+    ASSERT_EQ(contact.active_point_count(), 3u);
+    fy[k] = a.fy;
+    energy[k] = contact.potential_energy();
+  }
+  for (std::size_t v = 0; v < fy[0].size(); ++v)
+    EXPECT_NEAR(fy[1][v], fy[0][v], 1e-12 * std::abs(fy[0][v]) + 1e-15);
+  EXPECT_NEAR(energy[1], energy[0], 1e-12 * energy[0]);
+  EXPECT_GT(energy[0], 0.0);
+}
+
 TEST(ContactModel, ForcesConserveLinearAndAngularMomentum) {
   int tested = 0;
   double worst_force = 0.0, worst_moment = 0.0;

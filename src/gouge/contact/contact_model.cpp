@@ -912,7 +912,29 @@ void ContactModel::flush(Batch& q, const NodeView& view, double dt, std::vector<
   // A = l_t / n_t, the length the point stands for.
   const v4d tx_ = gather(x, q.b) - gather(x, q.a), ty_ = gather(y, q.b) - gather(y, q.a);
   const v4d area = sqrt4(tx_ * tx_ + ty_ * ty_) / static_cast<double>(ppe);
-  const v4d fn = area * penalty * lmin * th;  // penalty_normal_force
+  // contact.potential = "triangle": the energy's height is one for the contactor triangle, its
+  // height over its boundary edge (the mean over its boundary edges where it has several), and the
+  // force its gradient, scaled by that height over the height on e* (ContactPotential).
+  v4d scale = {1.0, 1.0, 1.0, 1.0}, energy_height = height;
+  if (params_.potential == ContactPotential::triangle) {
+    const v4d x0 = gather_c(x, 0), x1 = gather_c(x, 1), x2 = gather_c(x, 2);
+    const v4d y0 = gather_c(y, 0), y1 = gather_c(y, 1), y2 = gather_c(y, 2);
+    // Local edge j runs from vertex j to vertex j + 1 (ContactTriangles::boundary_mask).
+    const v4d l01 = sqrt4((x1 - x0) * (x1 - x0) + (y1 - y0) * (y1 - y0));
+    const v4d l12 = sqrt4((x2 - x1) * (x2 - x1) + (y2 - y1) * (y2 - y1));
+    const v4d l20 = sqrt4((x0 - x2) * (x0 - x2) + (y0 - y2) * (y0 - y2));
+    v4d w0, w1, w2;
+    for (int k = 0; k < Batch::lanes; ++k) {
+      const std::uint8_t mask = ct_.boundary_mask[q.c[k < n ? k : 0]];
+      w0[k] = (mask & 1) != 0 ? 1.0 : 0.0;
+      w1[k] = (mask & 2) != 0 ? 1.0 : 0.0;
+      w2[k] = (mask & 4) != 0 ? 1.0 : 0.0;
+    }
+    const v4d mean_inverse = (w0 / l01 + w1 / l12 + w2 / l20) / (w0 + w1 + w2);
+    scale = lc * mean_inverse;
+    energy_height = twice_area * mean_inverse;
+  }
+  const v4d fn = area * penalty * lmin * th * scale;  // penalty_normal_force (x scale)
   // The history's edge: kept as the reference, or the slip projected onto the new edge.
   const v4l keep = {q.keep_old[0], q.keep_old[1], q.keep_old[2], q.keep_old[3]};
   const v4l project = {q.project[0], q.project[1], q.project[2], q.project[3]};
@@ -947,7 +969,7 @@ void ContactModel::flush(Batch& q, const NodeView& view, double dt, std::vector<
   const v4d mf = -force_t;
   const v4d frx = mf * tanx, fry = mf * tany;
   const v4d fx = fn * nx + frx, fy = fn * ny + fry;
-  const v4d energy = 0.5 * area * penalty * th * height * lmin * lmin;  // penalty_energy
+  const v4d energy = 0.5 * area * penalty * th * energy_height * lmin * lmin;  // penalty_energy
   const v4d early = -0.5 * dt * (frx * rvx + fry * rvy);
 
   for (int k = 0; k < n; ++k) {

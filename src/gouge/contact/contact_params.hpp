@@ -5,6 +5,7 @@
 //   [contact]
 //   penalty = 4e9            # E_p, Pa
 //   points_per_edge = 3      # target points n_t on every boundary edge
+//   potential = "triangle"   # the height of the penalty energy: "triangle" or "edge" (G18 as written)
 //   skin = 0.0               # Verlet skin, m (0: automatic, from 0.1 x the mean boundary-edge length)
 //   [contact.friction]       # Coulomb coefficient per pair of body kinds
 //   default = 0.15
@@ -14,11 +15,26 @@
 #pragma once
 
 #include <array>
+#include <cstdint>
 #include <string>
 
 #include "gouge/mesh/mesh.hpp"
 
 namespace gouge {
+
+// Which height H the penalty energy (1/2) A E_p t H lambda_min^2 of a target point in a contactor
+// triangle takes (docs/contact.md, "The penalty potential"):
+// - edge (G18 eq. 2 as written): the height over the contacting edge e*, so f_N = A E_p lambda t.
+//   Where e* changes (lambda equal for two edges) the energy jumps by the ratio of the two heights,
+//   and a point that goes in over the lower one and comes out over the higher one gains that
+//   difference: negligible at the small penetrations of a stiff penalty, not when a soft E_p lets a
+//   corner into a distorted triangle.
+// - triangle (the default): one height for the contactor triangle, its height over its boundary edge (the
+// mean
+//   over its boundary edges where it has several), so the energy is continuous where e* changes.
+//   The force, its gradient, is f_N = A E_p lambda t H/H_e*: G18's where e* is the boundary edge
+//   (every shallow contact), larger or smaller beyond the point where e* changes.
+enum class ContactPotential : std::uint8_t { edge, triangle };
 
 struct ContactParams {
   // Penalty parameter E_p of the normal force f_N = A E_p (h/H) t and of the tangential spring
@@ -33,6 +49,9 @@ struct ContactParams {
   // Target points per boundary edge, at the midpoint-rule positions s_k = (k - 1/2)/n_t.
   // Range: 1 to 16.
   int points_per_edge = 3;
+  // The height of the penalty energy (ContactPotential); config `contact.potential`, "triangle" or
+  // "edge".
+  ContactPotential potential = ContactPotential::triangle;
   // Verlet skin (m): candidate pairs are the contact triangles whose bounding circles are closer
   // than `skin`; they are rebuilt when the largest node move of one body since the last build plus
   // the largest of any other body's exceeds `skin` (both at most skin/2 in the worst case).

@@ -101,6 +101,9 @@ FaultGougeParams read_fault_gouge(Config& config) {
   p.contact.points_per_edge =
       static_cast<int>(ct.get_int("points_per_edge", p.contact.points_per_edge, Range::between(1, 16)));
   p.contact.skin = ct.get_double("skin", p.contact.skin, Range::non_negative(), "m");
+  p.contact.potential = ct.get_string("potential", "triangle", {"triangle", "edge"}) == "triangle"
+                            ? ContactPotential::triangle
+                            : ContactPotential::edge;
   Config fr = ct.sub("friction");
   p.contact.set_friction_all(fr.get_double("default", 0.15, Range::between(0.0, 10.0)));
   // Per pair of body kinds: its friction coefficient and its own E_p, where given.

@@ -11,6 +11,7 @@
 #include <ctime>
 #include <filesystem>
 #include <fstream>
+#include <optional>
 
 #include "gouge/core/error.hpp"
 #include "gouge/core/log.hpp"
@@ -265,6 +266,32 @@ int command_run(const RunOptions& o) {
          dir.string());
   }
   std::unique_ptr<Case> c = build_case(config);
+  // A fork's checkpoint is read and checked before anything is written.
+  std::optional<Checkpoint> fork_checkpoint;
+  double forked_dt = 0.0;  // the source's dt (a fork)
+  if (forked) {
+    const fs::path from = source / "checkpoint.h5";
+    fork_checkpoint = read_checkpoint(from.string());
+    const Checkpoint& cp = *fork_checkpoint;
+    const std::string hash = model_hash(c->model);
+    if (cp.model_hash != hash) {
+      fail(
+          "checkpoint '{}' belongs to another model (hash {} != {}): the source's config.toml or gouge "
+          "changed",
+          from.string(), cp.model_hash, hash);
+    }
+    forked_dt = cp.stepper.get_double("stepper_dt");
+    // A fault-model checkpoint from before 2026-12-20 has no shear start; a finished run's is then
+    // derived from its shear steps times dt, which must be the dt it was run with.
+    if (forked_dt != c->dt && cp.case_state.ints.count("protocol_phase") != 0 &&
+        cp.case_state.doubles.count("protocol_shear_start") == 0) {
+      fail(
+          "--fork {} --set time.dt: its checkpoint was written before 2026-12-20 and holds no shear start; "
+          "fork it with its own dt ({} s), or resume it once first (gouge run --resume {}), which writes a "
+          "checkpoint that has it",
+          source.string(), forked_dt, source.string());
+    }
+  }
   if (!resume) {
     if (o.overwrite && fs::exists(dir)) {
       if (!fs::exists(dir / "config.toml") && !fs::is_empty(dir)) {
@@ -305,17 +332,9 @@ int command_run(const RunOptions& o) {
   const fs::path checkpoint_path = dir / "checkpoint.h5";
   const fs::path series_path = dir / "timeseries.h5";
   std::uint64_t rows = 0, snapshots = 0;
-  double forked_dt = 0.0;  // the source's dt (a fork)
   if (forked) {
     const fs::path from = source / "checkpoint.h5";
-    Checkpoint cp = read_checkpoint(from.string());
-    if (cp.model_hash != hash) {
-      fail(
-          "checkpoint '{}' belongs to another model (hash {} != {}): the source's config.toml or gouge "
-          "changed",
-          from.string(), cp.model_hash, hash);
-    }
-    forked_dt = cp.stepper.get_double("stepper_dt");
+    Checkpoint& cp = *fork_checkpoint;
     state = std::move(cp.state);
     stepper.restore(cp.stepper, true);
     c->restore(cp.case_state);

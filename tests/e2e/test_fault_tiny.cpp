@@ -235,7 +235,7 @@ TEST(FaultTiny, FinishedRunExtendedByALongerShearIsBitIdentical) {
 // half the time step (and records at the same 20 us) the energy balance still closes across the
 // change: the residual grows by less than 1e-4 of the work done in the fork's window. Model keys
 // and a fork into its own source are refused. A source without contact.potential goes on with
-// "edge".
+// "edge"; one whose checkpoint predates the shear start takes no other dt.
 TEST(FaultTiny, ForkGoesOnAsItsSourceOrWithAnotherTimeStep) {
   const fs::path src = scratch("fork_source");
   ASSERT_EQ(run("run " + tiny + " -o " + src.string() +
@@ -312,7 +312,16 @@ TEST(FaultTiny, ForkGoesOnAsItsSourceOrWithAnotherTimeStep) {
   std::stringstream toml;
   toml << config.rdbuf();
   EXPECT_NE(toml.str().find("potential = \"edge\""), std::string::npos);
-  for (const fs::path& d : {src, same, half, legacy, from_legacy}) fs::remove_all(d);
+  // A checkpoint from before 2026-12-20 (no shear start) takes no other dt: refused, nothing written.
+  const std::string strip =
+      std::string(GOUGE_PYTHON) +
+      " -c \"import h5py,sys; f=h5py.File(sys.argv[1],'a'); del f['case/protocol_shear_start']\" " +
+      (legacy / "checkpoint.h5").string();
+  ASSERT_EQ(std::system(strip.c_str()), 0);
+  const fs::path old_dt = scratch("fork_old_dt");
+  EXPECT_NE(run("run --fork " + legacy.string() + " -o " + old_dt.string() + " --set time.dt=5e-8"), 0);
+  EXPECT_FALSE(fs::exists(old_dt));
+  for (const fs::path& d : {src, same, half, legacy, from_legacy, old_dt}) fs::remove_all(d);
 }
 
 }  // namespace

@@ -231,8 +231,7 @@ int command_run(const RunOptions& o) {
   if (forked && !fs::exists(source / "checkpoint.h5")) {
     fail(
         "--fork {}: no checkpoint.h5 there to start from (a run writes one every output.checkpoint_every "
-        "steps, "
-        "at its end when that is > 0, and when interrupted)",
+        "steps, at its end when that is > 0, and when interrupted)",
         source.string());
   }
   if (forked) {

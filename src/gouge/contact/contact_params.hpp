@@ -29,11 +29,10 @@ namespace gouge {
 //   and a point that goes in over the lower one and comes out over the higher one gains that
 //   difference: negligible at the small penetrations of a stiff penalty, not when a soft E_p lets a
 //   corner into a distorted triangle.
-// - triangle (the default): one height for the contactor triangle, its height over its boundary edge (the
-// mean
-//   over its boundary edges where it has several), so the energy is continuous where e* changes.
-//   The force, its gradient, is f_N = A E_p lambda t H/H_e*: G18's where e* is the boundary edge
-//   (every shallow contact), larger or smaller beyond the point where e* changes.
+// - triangle (the default): one height for the contactor triangle, its height over its boundary
+//   edge (the mean over its boundary edges where it has several), so the energy is continuous
+//   where e* changes. The force, its gradient, is f_N = A E_p lambda t H/H_e*: G18's where e* is
+//   the boundary edge (every shallow contact), larger or smaller beyond the point where e* changes.
 enum class ContactPotential : std::uint8_t { edge, triangle };
 
 struct ContactParams {

@@ -12,6 +12,7 @@
 #include <filesystem>
 #include <fstream>
 #include <optional>
+#include <string_view>
 
 #include "gouge/core/error.hpp"
 #include "gouge/core/log.hpp"
@@ -185,27 +186,30 @@ void write_text(const fs::path& path, const std::string& text) {
   if (!f) fail("cannot write '{}'", path.string());
 }
 
-}  // namespace
-
-namespace {
-
-std::string assigned_key(const std::string& assignment) {
+// Whether `key=value` sets one of `keys` (the key with its blanks trimmed).
+bool sets_one_of(const std::vector<std::string>& keys, const std::string& assignment) {
   std::string key = assignment.substr(0, assignment.find('='));
   key.erase(0, key.find_first_not_of(" \t"));
   key.erase(key.find_last_not_of(" \t") + 1);
-  return key;
+  return std::find(keys.begin(), keys.end(), key) != keys.end();
+}
+
+// Applies the --set assignments of a resume or a fork, each of which must set one of `keys`:
+// "<lead>: --set k=v is not allowed with it (only <keys> may change<tail>)" otherwise.
+void apply_restricted(Config& config, const std::vector<std::string>& overrides,
+                      const std::vector<std::string>& keys, std::string_view lead, std::string_view tail) {
+  for (const std::string& s : overrides) {
+    if (!sets_one_of(keys, s))
+      fail("{}: --set {} is not allowed with it (only {} may change{})", lead, s, fmt::join(keys, ", "),
+           tail);
+    config.apply_override(s);
+  }
 }
 
 }  // namespace
 
 bool is_continuable(const std::string& assignment) {
-  const std::string key = assigned_key(assignment);
-  return std::find(continuable_keys.begin(), continuable_keys.end(), key) != continuable_keys.end();
-}
-
-bool is_forkable(const std::string& assignment) {
-  const std::string key = assigned_key(assignment);
-  return std::find(forkable_keys.begin(), forkable_keys.end(), key) != forkable_keys.end();
+  return sets_one_of(continuable_keys, assignment);
 }
 
 int command_run(const RunOptions& o) {
@@ -235,29 +239,15 @@ int command_run(const RunOptions& o) {
         source.string());
   }
   if (forked) {
-    for (const std::string& s : o.overrides) {
-      if (!is_forkable(s)) {
-        fail(
-            "--fork starts from the source run's state: --set {} is not allowed with it (only {} may change: "
-            "the numerics and the output, not the model or its loads)",
-            s, fmt::join(forkable_keys, ", "));
-      }
-      config.apply_override(s);
-    }
+    apply_restricted(config, o.overrides, forkable_keys, "--fork starts from the source run's state",
+                     ": the numerics and the output, not the model or its loads");
   }
   // A resumed run may change only what does not touch the model or the steps already done: a
   // longer (or shorter) shear extends (or ends) it as if it had been configured so from the start.
   std::string extended;
   if (resume && !o.overrides.empty()) {
-    for (const std::string& s : o.overrides) {
-      if (!is_continuable(s)) {
-        fail(
-            "--resume continues a run as configured: --set {} is not allowed with it (only {} may change "
-            "when a run goes on)",
-            s, fmt::join(continuable_keys, ", "));
-      }
-      config.apply_override(s);
-    }
+    apply_restricted(config, o.overrides, continuable_keys, "--resume continues a run as configured",
+                     " when a run goes on");
     extended = fmt::format("{}", fmt::join(o.overrides, " --set "));
   }
   if (!resume && fs::exists(dir) && !fs::is_empty(dir) && !o.overwrite) {

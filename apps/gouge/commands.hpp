@@ -29,7 +29,6 @@ inline const std::vector<std::string> forkable_keys = {"protocol.shear_duration"
                                                        "time.composite_every",    "output.record_every",
                                                        "output.snapshot_every",   "output.checkpoint_every",
                                                        "contact.potential"};
-bool is_forkable(const std::string& assignment);
 
 int command_info(const RunOptions& options);
 int command_run(const RunOptions& options);

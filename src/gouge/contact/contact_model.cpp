@@ -1179,8 +1179,6 @@ KindPairForces ContactModel::kind_pair_forces() const {
       if (p.energy > k.largest_energy) {
         k.largest_energy = p.energy;
         k.largest_lambda = std::min({p.lambda[0], p.lambda[1], p.lambda[2]});
-        k.largest_target_kind = kt;
-        k.largest_contactor_kind = kc;
       }
     }
   }

@@ -91,15 +91,13 @@ struct BodyPairForce {
 // points[a][b] (= points[b][a]): active target points between them. Contacts between bodies of
 // one kind are in force[a][a] (their sum is zero: the forces are internal). energy[a][b]
 // (= energy[b][a]): the penalty energy (1/2) k_p h^2 of those points (J); largest_energy: the
-// largest of one point (J), with its normalised penetration lambda_min and the kinds of its target
-// and contactor.
+// largest of one point (J), with its normalised penetration lambda_min.
 struct KindPairForces {
   std::array<std::array<Vec2, body_kind_count>, body_kind_count> force{};
   std::array<std::array<Index, body_kind_count>, body_kind_count> points{};
   std::array<std::array<double, body_kind_count>, body_kind_count> energy{};
   double largest_energy = 0.0;
   double largest_lambda = 0.0;
-  int largest_target_kind = -1, largest_contactor_kind = -1;
 };
 
 class ContactModel final : public ForceContributor {

@@ -40,6 +40,47 @@ float float_below(double v) {
   return static_cast<double>(f) > v ? std::nextafter(f, -INFINITY) : f;
 }
 
+// The wake pass of the narrow phase (ContactModel::evaluate_checked), over every target with
+// candidates of a part, without branches: which targets are asleep follows no pattern. A target
+// is asleep while 2 travel_ is below its wake, or, where its candidates are all of one body
+// (wake_body), while the sum of its body's and that body's travels is below wake_own; awake but
+// with every candidate too far to touch (its smallest gap above B(its body) + bmax), it is
+// skipped and its wakes reset to -inf, so that it is tested again at the next step. Writes the
+// indices of the others to `awake` and returns their number. The wakes are floats rounded down
+// (a target may wake early); a travel that is not a number wakes it.
+// Not inlined: in its own function the loop keeps its values in registers.
+template <class Target>
+__attribute__((noinline)) std::size_t wake_pass(const Target* targets, std::size_t n, const Index* wake_body,
+                                                float* wake, float* wake_own, const double* body_travel,
+                                                const double* body_moved, double travel2, double extra,
+                                                double bmax, bool wake_all, Index* awake) {
+  constexpr Index several_bodies = ~Index{0};
+  constexpr std::uint32_t minus_infinity = 0xff800000u;  // the bits of -inf (float)
+  const std::uint32_t may_sleep = wake_all ? 0u : ~0u;
+  std::size_t na = 0;
+  for (std::size_t j = 0; j < n; ++j) {
+    const Index c = wake_body[j];
+    const Index body = targets[j].body;
+    // Masks instead of conditions (all bits set or none), so that no branch is taken at random.
+    const std::uint32_t one_body = c != several_bodies ? ~0u : 0u;
+    const Index other = (c & one_body) | (body & ~one_body);  // a valid index in both cases
+    const double own = body_travel[body] + body_travel[other];
+    const std::uint32_t by_all = travel2 < static_cast<double>(wake[j]) ? ~0u : 0u;
+    const std::uint32_t by_own = own < static_cast<double>(wake_own[j]) ? one_body : 0u;
+    const std::uint32_t asleep = (by_all | by_own) & may_sleep;
+    const std::uint32_t far =
+        static_cast<double>(targets[j].gap) > body_moved[body] + extra + bmax ? ~0u : 0u;
+    const std::uint32_t reset = far & ~asleep;
+    wake[j] =
+        std::bit_cast<float>((std::bit_cast<std::uint32_t>(wake[j]) & ~reset) | (minus_infinity & reset));
+    wake_own[j] =
+        std::bit_cast<float>((std::bit_cast<std::uint32_t>(wake_own[j]) & ~reset) | (minus_infinity & reset));
+    awake[na] = static_cast<Index>(j);
+    na += ~(asleep | far) & 1u;
+  }
+  return na;
+}
+
 constexpr int max_points_per_triangle = 3 * 16;
 // Loops shorter than this run on one thread (a parallel region costs more than they do).
 constexpr Index parallel_threshold = 2048;
@@ -329,6 +370,7 @@ void ContactModel::prepare_parts(int parts) {
   part_wake_own_.resize(static_cast<std::size_t>(parts));
   part_wake_body_.resize(static_cast<std::size_t>(parts));
   part_needed_.resize(static_cast<std::size_t>(parts));
+  part_list_.resize(static_cast<std::size_t>(parts));
   part_targets_.resize(static_cast<std::size_t>(parts));
   // Each part's distinct contactors, in the order its candidates first name them (the order its
   // narrow phase reads them), and each candidate's slot in that list.
@@ -505,44 +547,32 @@ void ContactModel::evaluate_checked(const NodeView& view, double dt) {
       float* wake = part_wake_[k].data();
       float* wake_own = part_wake_own_[k].data();
       Index* wake_body = part_wake_body_[k].data();
-      // Those not asleep by 2 travel_ (a branch-free pass: which are asleep follows no pattern),
-      // then by their bodies' travels (asleep by the first means asleep by the second). The wakes
-      // are floats rounded down: a target may wake early. A travel that is not a number wakes it.
       const std::size_t nt = targets.size();
       awake.resize(nt);
-      std::size_t na = 0;
       const double travel2 = 2.0 * travel;
-      for (std::size_t j = 0; j < nt; ++j) {
-        awake[na] = static_cast<Index>(j);
-        na += static_cast<std::size_t>(wake_all || !(travel2 < static_cast<double>(wake[j])));
-      }
+      const std::size_t na = wake_pass(targets.data(), nt, wake_body, wake, wake_own, body_travel, body_moved,
+                                       travel2, extra, bmax, wake_all, awake.data());
       awake.resize(na);
+      // The contactors whose frames their candidates need, in the order first needed (a pass with no
+      // branch taken at random), then their frames of this configuration.
       needed.assign(contactors.size(), 0);
-      std::size_t kept = 0;
+      std::vector<Index>& list = part_list_[k];
+      list.resize(contactors.size());
+      std::size_t nf = 0;
       for (std::size_t q = 0; q < na; ++q) {
-        const Index j = awake[q];
-        const ActiveTarget& target = targets[j];
-        const Index c = wake_body[j];
-        if (!wake_all && c != several_bodies &&
-            body_travel[target.body] + body_travel[c] < static_cast<double>(wake_own[j]))
-          continue;  // asleep by its bodies' travels
-        // Skipped too if its candidates are all too far to touch (checked again at every step).
-        if (target.gap > body_moved[target.body] + extra + bmax) {
-          wake[j] = wake_own[j] = -INFINITY;
-          continue;
-        }
-        awake[kept++] = j;
+        const ActiveTarget& target = targets[awake[q]];
         const double limit = body_moved[target.body] + 2.0 * extra;
         for (Index h = adjacency_begin_[target.triangle]; h < adjacency_begin_[target.triangle + 1]; ++h) {
           const Candidate& cand = adjacency_[h];
-          if (!(cand.gap > limit + body_moved[cand.body])) needed[cand.slot] = 1;
+          const bool use = !(cand.gap > limit + body_moved[cand.body]);
+          list[nf] = cand.slot;
+          nf += static_cast<std::size_t>(use & (needed[cand.slot] == 0));
+          needed[cand.slot] |= static_cast<std::uint8_t>(use);
         }
       }
-      awake.resize(kept);
-      // Frames of this configuration for those contactors.
       Frame* frames = part_frames_[k].data();
-      for (std::size_t q = 0; q < contactors.size(); ++q) {
-        if (!needed[q]) continue;
+      for (std::size_t m = 0; m < nf; ++m) {
+        const Index q = list[m];
         const Index i = contactors[q];
         const Tri3& t = ct_.nodes[i];
         const double x0 = x[t[0]], y0 = y[t[0]];

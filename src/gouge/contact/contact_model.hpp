@@ -333,6 +333,7 @@ class ContactModel final : public ForceContributor {
   std::vector<PerThread<Index>> part_wake_body_;
   std::vector<PerThread<Index>> part_awake_;          // per part: its targets awake (part_targets_ index)
   std::vector<PerThread<std::uint8_t>> part_needed_;  // per part and contactor: its frame is needed
+  std::vector<PerThread<Index>> part_list_;           // per part: the contactors whose frames are needed
   // Per part: its targets that have candidates, in order, with their smallest gap and body (the
   // narrow phase visits these only, not every contact triangle of its range).
   struct ActiveTarget {

@@ -81,7 +81,7 @@ __attribute__((noinline)) std::size_t wake_pass(const Target* targets, std::size
   return na;
 }
 
-constexpr int max_points_per_triangle = 3 * 16;
+constexpr int max_points_per_triangle = 3 * 16;  // = ContactModel::max_target_points
 // Loops shorter than this run on one thread (a parallel region costs more than they do).
 constexpr Index parallel_threshold = 2048;
 
@@ -129,6 +129,12 @@ ContactModel::ContactModel(const Mesh& mesh, double thickness, const ContactPara
   }
   for (int k = 0; k < params_.points_per_edge; ++k)
     point_s_[k] = target_point_parameter(k, params_.points_per_edge);
+  static_assert(max_points_per_triangle == max_target_points);
+  for (int p = 0; p < max_target_points; ++p) {
+    point_edge_[static_cast<std::size_t>(p)] = static_cast<std::uint8_t>(p / params_.points_per_edge);
+    point_param_[static_cast<std::size_t>(p)] =
+        point_s_[static_cast<std::size_t>(p % params_.points_per_edge)];
+  }
 }
 
 void ContactModel::set_friction(BodyKind a, BodyKind b, double mu) {
@@ -587,19 +593,12 @@ void ContactModel::evaluate_checked(const NodeView& view, double dt) {
       const History* old_end = history_.data() + history_.size();
       const History* old = std::partition_point(static_cast<const History*>(history_.data()), old_end,
                                                 [&](const History& h) { return h.point < first_point; });
-      // The contactor frames are read at random (the candidates of a target are its neighbours in
-      // space, not in memory): those of the targets a fixed number ahead are prefetched, so that
-      // their cache misses overlap instead of stalling the narrow phase one by one.
-      constexpr std::size_t prefetch_ahead = 24;
+      // The frames were just computed, in the order the targets first need them: no prefetch of
+      // them ahead (a prefetch of the frames of the targets 24 ahead gained nothing since then).
       // The targets awake (the others have no contacts: their history entries, if any, are
       // dropped, as the next target's call steps past them).
       Batch batch;
       for (std::size_t j = 0; j < awake.size(); ++j) {
-        if (j + prefetch_ahead < awake.size()) {
-          const Index ahead = targets[awake[j + prefetch_ahead]].triangle;
-          for (Index h = adjacency_begin_[ahead]; h < adjacency_begin_[ahead + 1]; ++h)
-            __builtin_prefetch(&frames[adjacency_[h].slot]);
-        }
         const ActiveTarget& target = targets[awake[j]];
         const Index t = target.triangle;
         ++visits;
@@ -828,17 +827,16 @@ double ContactModel::evaluate_target(Index t, const Frame* frames, const NodeVie
       const double l2 = f.c * dx + f.d * dy;
       const std::array<double, 3> lambda{1.0 - l1 - l2, l1, l2};
       const int i = smallest_coordinate(lambda);
-      const int e = p / ppe;
+      const int e = point_edge_[static_cast<std::size_t>(p)];
       const auto [a, b] = ct_.edge_nodes[first_edge + static_cast<Index>(e)];
       const int k = batch.n;
       batch.a[k] = a;
       batch.b[k] = b;
-      batch.v1[k] = cn[static_cast<std::size_t>((i + 1) % 3)];
-      batch.v2[k] = cn[static_cast<std::size_t>((i + 2) % 3)];
+      batch.vertex[k] = i;
       batch.t[k] = t;
       batch.c[k] = c;
       batch.cn[k] = cn;
-      batch.s[k] = point_s_[static_cast<std::size_t>(p % ppe)];
+      batch.s[k] = point_param_[static_cast<std::size_t>(p)];
       batch.l0[k] = lambda[0];
       batch.l1[k] = l1;
       batch.l2[k] = l2;
@@ -855,8 +853,8 @@ double ContactModel::evaluate_target(Index t, const Frame* frames, const NodeVie
       Index reference = 4 * c + static_cast<Index>(i);
       double slip = 0.0;
       bool keep_old = false, project = false;
-      batch.o1[k] = batch.v1[k];
-      batch.o2[k] = batch.v2[k];
+      batch.o1[k] = cn[static_cast<std::size_t>((i + 1) % 3)];
+      batch.o2[k] = cn[static_cast<std::size_t>((i + 2) % 3)];
       for (const History* o = old_first; o != old_last; ++o) {
         if (o->point != point || o->body != body) continue;  // (point, body) is unique in a list
         slip = o->slip;
@@ -902,8 +900,7 @@ void ContactModel::flush(Batch& q, const NodeView& view, double dt, std::vector<
   for (int k = n; k < Batch::lanes; ++k) {
     q.a[k] = q.a[0];
     q.b[k] = q.b[0];
-    q.v1[k] = q.v1[0];
-    q.v2[k] = q.v2[0];
+    q.vertex[k] = q.vertex[0];
     q.o1[k] = q.o1[0];
     q.o2[k] = q.o2[0];
     q.cn[k] = q.cn[0];
@@ -933,8 +930,16 @@ void ContactModel::flush(Batch& q, const NodeView& view, double dt, std::vector<
 
   const v4d l0 = load(q.l0), l1 = load(q.l1), l2 = load(q.l2), lmin = load(q.lmin), s = load(q.s);
   const v4d penalty = load(q.penalty);
+  // The contactor's vertices, and its contacting edge e* (v1, v2), opposite vertex i: v1 = (i + 1) % 3,
+  // v2 = (i + 2) % 3, selected from them lane by lane.
+  const v4d x0 = gather_c(x, 0), x1 = gather_c(x, 1), x2 = gather_c(x, 2);
+  const v4d y0 = gather_c(y, 0), y1 = gather_c(y, 1), y2 = gather_c(y, 2);
+  const v4l vertex = {q.vertex[0], q.vertex[1], q.vertex[2], q.vertex[3]};
+  const v4l opposite0 = vertex == 0, opposite1 = vertex == 1;
+  const v4d xv1 = opposite0 ? x1 : (opposite1 ? x2 : x0), yv1 = opposite0 ? y1 : (opposite1 ? y2 : y0);
+  const v4d xv2 = opposite0 ? x2 : (opposite1 ? x0 : x1), yv2 = opposite0 ? y2 : (opposite1 ? y0 : y1);
   // The contacting edge, its outward normal and the triangle's height over it.
-  const v4d ex = gather(x, q.v2) - gather(x, q.v1), ey = gather(y, q.v2) - gather(y, q.v1);
+  const v4d ex = xv2 - xv1, ey = yv2 - yv1;
   const v4d lc = sqrt4(ex * ex + ey * ey);
   const v4d nx = ey / lc, ny = -ex / lc;
   const v4d twice_area = 1.0 / load(q.det);
@@ -947,8 +952,6 @@ void ContactModel::flush(Batch& q, const NodeView& view, double dt, std::vector<
   // force its gradient, scaled by that height over the height on e* (ContactPotential).
   v4d scale = {1.0, 1.0, 1.0, 1.0}, energy_height = height;
   if (params_.potential == ContactPotential::triangle) {
-    const v4d x0 = gather_c(x, 0), x1 = gather_c(x, 1), x2 = gather_c(x, 2);
-    const v4d y0 = gather_c(y, 0), y1 = gather_c(y, 1), y2 = gather_c(y, 2);
     // Local edge j runs from vertex j to vertex j + 1 (ContactTriangles::boundary_mask).
     const v4d l01 = sqrt4((x1 - x0) * (x1 - x0) + (y1 - y0) * (y1 - y0));
     const v4d l12 = sqrt4((x2 - x1) * (x2 - x1) + (y2 - y1) * (y2 - y1));
@@ -968,8 +971,14 @@ void ContactModel::flush(Batch& q, const NodeView& view, double dt, std::vector<
   // The history's edge: kept as the reference, or the slip projected onto the new edge.
   const v4l keep = {q.keep_old[0], q.keep_old[1], q.keep_old[2], q.keep_old[3]};
   const v4l project = {q.project[0], q.project[1], q.project[2], q.project[3]};
-  const v4d ox = gather(x, q.o2) - gather(x, q.o1), oy = gather(y, q.o2) - gather(y, q.o1);
-  const v4d old_length = sqrt4(ox * ox + oy * oy);
+  // Its edge read only where a lane uses it (keep_old or project; other lanes select e*).
+  v4d ox = ex, oy = ey, old_length = lc;
+  const v4l used = keep | project;
+  if ((used[0] | used[1] | used[2] | used[3]) != 0) {
+    ox = gather(x, q.o2) - gather(x, q.o1);
+    oy = gather(y, q.o2) - gather(y, q.o1);
+    old_length = sqrt4(ox * ox + oy * oy);
+  }
   const v4d rx = keep ? ox : ex, ry = keep ? oy : ey;
   const v4d ref_length = keep ? old_length : lc;
   const v4d slip0 = load(q.slip);

@@ -236,9 +236,10 @@ class ContactModel final : public ForceContributor {
   struct Batch {
     static constexpr int lanes = 4;
     int n = 0;
-    Index a[lanes], b[lanes];    // target edge
-    Index v1[lanes], v2[lanes];  // contacting edge of the contactor
-    Index o1[lanes], o2[lanes];  // the history's edge (v1, v2 where there is none or it is the same)
+    Index a[lanes], b[lanes];  // target edge
+    long long vertex[lanes];   // the contactor's vertex (0, 1, 2) opposite its contacting edge
+    Index o1[lanes],
+        o2[lanes];  // the history's edge (the contacting edge where there is none or it is the same)
     Index t[lanes], c[lanes], point[lanes], body[lanes], reference[lanes];
     Tri3 cn[lanes];
     double s[lanes], l0[lanes], l1[lanes], l2[lanes], lmin[lanes], det[lanes], slip[lanes], mu[lanes],
@@ -303,6 +304,10 @@ class ContactModel final : public ForceContributor {
   double first_at_check_ = 0.0, second_at_check_ = 0.0;  // the two largest of body_moved_ then
   std::vector<Index> contact_slot_;                      // per node: its index in ct_.contact_nodes
   std::array<double, 16> point_s_{};                     // s_k of the target points
+  // Per target point p of a triangle (p = points_per_edge * edge + k): its edge and its s_k.
+  static constexpr int max_target_points = 3 * 16;
+  std::array<std::uint8_t, max_target_points> point_edge_{};
+  std::array<double, max_target_points> point_param_{};
   std::vector<Index> adjacency_begin_;
   // First target of part k of `parts` contiguous ranges with equal numbers of candidates.
   Index candidate_split(int k, int parts) const;  // by part_share_ when it has `parts` entries

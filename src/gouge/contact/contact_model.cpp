@@ -401,7 +401,14 @@ void ContactModel::prepare_parts(int parts) {
     targets.clear();
     for (Index t = part_begin_[static_cast<std::size_t>(k)]; t < part_begin_[static_cast<std::size_t>(k) + 1];
          ++t) {
-      if (adjacency_begin_[t] != adjacency_begin_[t + 1]) targets.push_back({t, ct_.body[t], target_gap_[t]});
+      const Index first_candidate = adjacency_begin_[t], end_candidate = adjacency_begin_[t + 1];
+      if (first_candidate == end_candidate) continue;
+      // The candidates are sorted by body: all of one body if the first and last are.
+      const Index c0 = adjacency_[first_candidate].body, c1 = adjacency_[end_candidate - 1].body;
+      targets.push_back({t, ct_.body[t], target_gap_[t], ct_.edge_begin[t], first_candidate, end_candidate,
+                         c0 == c1 ? c0 : several_bodies,
+                         static_cast<std::uint8_t>(ct_.edge_begin[t + 1] - ct_.edge_begin[t]),
+                         body_kind_[ct_.body[t]]});
     }
     part_wake_[static_cast<std::size_t>(k)].assign(targets.size(), -INFINITY);
     part_wake_own_[static_cast<std::size_t>(k)].assign(targets.size(), -INFINITY);
@@ -568,7 +575,7 @@ void ContactModel::evaluate_checked(const NodeView& view, double dt) {
       for (std::size_t q = 0; q < na; ++q) {
         const ActiveTarget& target = targets[awake[q]];
         const double limit = body_moved[target.body] + 2.0 * extra;
-        for (Index h = adjacency_begin_[target.triangle]; h < adjacency_begin_[target.triangle + 1]; ++h) {
+        for (Index h = target.adjacency_begin; h < target.adjacency_end; ++h) {
           const Candidate& cand = adjacency_[h];
           const bool use = !(cand.gap > limit + body_moved[cand.body]);
           list[nf] = cand.slot;
@@ -600,14 +607,10 @@ void ContactModel::evaluate_checked(const NodeView& view, double dt) {
       Batch batch;
       for (std::size_t j = 0; j < awake.size(); ++j) {
         const ActiveTarget& target = targets[awake[j]];
-        const Index t = target.triangle;
         ++visits;
-        const double d = evaluate_target(t, frames, view, dt, extra, old, old_end, batch, out, work,
+        const double d = evaluate_target(target, frames, view, dt, extra, old, old_end, batch, out, work,
                                          history_out, overflows);
-        // The candidates are sorted by body: all of one body if the first and last are.
-        const Index c0 = adjacency_[adjacency_begin_[t]].body,
-                    c1 = adjacency_[adjacency_begin_[t + 1] - 1].body;
-        const Index c = c0 == c1 ? c0 : several_bodies;
+        const Index c = target.candidate_body;
         const double reach = d * (1.0 - 1e-9) - wake_margin;
         const bool far = d >= 0.0;
         wake[awake[j]] = far ? float_below(travel2 + reach) : -INFINITY;
@@ -748,15 +751,16 @@ Index ContactModel::deepest_containing3(const Frame* frames, const double* px, c
   return h;
 }
 
-double ContactModel::evaluate_target(Index t, const Frame* frames, const NodeView& view, double dt,
-                                     double extra, const History*& old, const History* old_end, Batch& batch,
-                                     std::vector<ContactPoint>& out, std::vector<double>& work,
+double ContactModel::evaluate_target(const ActiveTarget& target, const Frame* frames, const NodeView& view,
+                                     double dt, double extra, const History*& old, const History* old_end,
+                                     Batch& batch, std::vector<ContactPoint>& out, std::vector<double>& work,
                                      std::vector<History>& history_out, std::uint64_t& overflows) {
   const double* x = view.x;
   const double* y = view.y;
   const int ppe = params_.points_per_edge;
-  const Index first_edge = ct_.edge_begin[t];
-  const int edges = static_cast<int>(ct_.edge_begin[t + 1] - first_edge);
+  const Index t = target.triangle;
+  const Index first_edge = target.first_edge;
+  const int edges = target.edges;
   const Index point_base = first_edge * static_cast<Index>(ppe);
   const int npoints = edges * ppe;
 
@@ -767,7 +771,7 @@ double ContactModel::evaluate_target(Index t, const Frame* frames, const NodeVie
   while (old != old_end && old->point < point_end) ++old;
   const History* const old_last = old;
   std::uint8_t written[max_points_per_triangle] = {};  // entries written per point of this target
-  const Index adj_begin = adjacency_begin_[t], adj_end = adjacency_begin_[t + 1];
+  const Index adj_begin = target.adjacency_begin, adj_end = target.adjacency_end;
 
   // The target points of this triangle, edge by edge.
   double px[max_points_per_triangle], py[max_points_per_triangle];
@@ -789,9 +793,9 @@ double ContactModel::evaluate_target(Index t, const Frame* frames, const NodeVie
       }
     }
   }
-  const BodyKind target_kind = static_cast<BodyKind>(body_kind_[ct_.body[t]]);
+  const BodyKind target_kind = static_cast<BodyKind>(target.kind);
   // Candidates of contactor body b farther than B(target body) + B(b) are skipped (gap test).
-  const double limit = body_moved_[ct_.body[t]] + 2.0 * extra;
+  const double limit = body_moved_[target.body] + 2.0 * extra;
   double best[max_points_per_triangle];
   Index best_c[max_points_per_triangle];
 

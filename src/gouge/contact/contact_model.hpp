@@ -198,6 +198,19 @@ class ContactModel final : public ForceContributor {
     Index slot;
     float gap;
   };
+  // What the narrow phase reads of each target, in one place: its boundary edges and candidates
+  // (ContactTriangles::edge_begin, adjacency_begin_), its body and kind, and the one body of all
+  // its candidates (several_bodies if they belong to several).
+  struct ActiveTarget {
+    Index triangle;
+    Index body;
+    float gap;
+    Index first_edge;
+    Index adjacency_begin, adjacency_end;
+    Index candidate_body;
+    std::uint8_t edges;
+    std::uint8_t kind;
+  };
   struct History {
     Index point = 0;  // target point: points_per_edge * (boundary edge) + k
     Index body = 0;   // contactor body
@@ -253,8 +266,8 @@ class ContactModel final : public ForceContributor {
   // extra: the growth of the bound on the moves since the last reading of the nodes, plus a margin.
   // Returns a lower bound on the distance of the target's points from every candidate triangle
   // (m), or -1 if a point is inside one (a contact).
-  double evaluate_target(Index t, const Frame* frames, const NodeView& view, double dt, double extra,
-                         const History*& old, const History* old_end, Batch& batch,
+  double evaluate_target(const ActiveTarget& target, const Frame* frames, const NodeView& view, double dt,
+                         double extra, const History*& old, const History* old_end, Batch& batch,
                          std::vector<ContactPoint>& out, std::vector<double>& work,
                          std::vector<History>& history_out, std::uint64_t& overflows);
   // Targets asleep: a target with no contact, whose points were at least d from every candidate
@@ -341,11 +354,7 @@ class ContactModel final : public ForceContributor {
   std::vector<PerThread<Index>> part_list_;           // per part: the contactors whose frames are needed
   // Per part: its targets that have candidates, in order, with their smallest gap and body (the
   // narrow phase visits these only, not every contact triangle of its range).
-  struct ActiveTarget {
-    Index triangle;
-    Index body;
-    float gap;
-  };
+
   std::vector<PerThread<ActiveTarget>> part_targets_;
   std::vector<double> part_share_;       // fraction of the candidates for each part, sum 1
   std::vector<double> part_seconds_;     // narrow-phase time of each part since prepare_parts

@@ -249,10 +249,9 @@ class ContactModel final : public ForceContributor {
   struct Batch {
     static constexpr int lanes = 4;
     int n = 0;
-    Index a[lanes], b[lanes];  // target edge
-    long long vertex[lanes];   // the contactor's vertex (0, 1, 2) opposite its contacting edge
-    Index o1[lanes],
-        o2[lanes];  // the history's edge (the contacting edge where there is none or it is the same)
+    Index a[lanes], b[lanes];    // target edge
+    long long vertex[lanes];     // the contactor's vertex (0, 1, 2) opposite its contacting edge
+    Index o1[lanes], o2[lanes];  // the history's edge (e* where it has none or the same)
     Index t[lanes], c[lanes], point[lanes], body[lanes], reference[lanes];
     Tri3 cn[lanes];
     double s[lanes], l0[lanes], l1[lanes], l2[lanes], lmin[lanes], det[lanes], slip[lanes], mu[lanes],
@@ -354,7 +353,6 @@ class ContactModel final : public ForceContributor {
   std::vector<PerThread<Index>> part_list_;           // per part: the contactors whose frames are needed
   // Per part: its targets that have candidates, in order, with their smallest gap and body (the
   // narrow phase visits these only, not every contact triangle of its range).
-
   std::vector<PerThread<ActiveTarget>> part_targets_;
   std::vector<double> part_share_;       // fraction of the candidates for each part, sum 1
   std::vector<double> part_seconds_;     // narrow-phase time of each part since prepare_parts

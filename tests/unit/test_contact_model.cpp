@@ -604,9 +604,10 @@ TEST(ContactModel, SkinRebuildsOnlyWhenTwoBodiesMovedTheSkin) {
 // The automatic skin adapts to the rebuilds it causes: a node ringing with an amplitude of 2.5 times
 // the base skin (0.1 x the mean boundary-edge length) rebuilds the pairs every time it swings; the
 // skin is widened by 1.25 at each rebuild that comes less than 250 evaluations after the one before,
-// up to 3 times the base, where the ringing no longer rebuilds. After more than 20,000 evaluations
-// without a rebuild the next rebuild narrows it by 1.25. The forces are those of a fixed skin at
-// every evaluation, bit for bit, and a checkpoint carries the skin and the last build over.
+// up to 3 times the base, where the ringing no longer rebuilds. After more than 1,000 evaluations
+// without a rebuild the next rebuild narrows it by 1.25; after 1,000 or fewer it does not. The
+// forces are those of a fixed skin at every evaluation, bit for bit, and a checkpoint carries the
+// skin and the last build over.
 TEST(ContactModel, AutomaticSkinWidensWhileRebuildsComeQuickly) {
   const Mesh mesh = hand_pair();
   ContactParams fixed_params;
@@ -657,14 +658,20 @@ TEST(ContactModel, AutomaticSkinWidensWhileRebuildsComeQuickly) {
   EXPECT_DOUBLE_EQ(skins.back(), 3.0 * base);
   EXPECT_EQ(automatic.rebuilds(), 6u);  // the first build and one per widening
   EXPECT_EQ(fixed.rebuilds(), 40u);     // every swing
-  // A quiet spell of more than 20,000 evaluations, then a move of over 3 base skins: the rebuild that
+  // A quiet spell of more than 1,000 evaluations, then a move of over 3 base skins: the rebuild that
   // follows narrows the skin.
   a.x[2] = x2;
-  for (int e = 0; e < 20001; ++e) automatic.evaluate(a.view(), 1e-3);
+  for (int e = 0; e < 1001; ++e) automatic.evaluate(a.view(), 1e-3);
   EXPECT_EQ(automatic.rebuilds(), 6u);
   a.x[2] = x2 - 3.5 * base;  // 3.5 base skins from x2, 6 from the other end of the swing
   automatic.evaluate(a.view(), 1e-3);
   EXPECT_EQ(automatic.rebuilds(), 7u);
+  EXPECT_DOUBLE_EQ(automatic.skin(), 3.0 * base / 1.25);
+  // A rebuild 1,000 evaluations or fewer after the one before keeps the skin (250 to 1,000).
+  for (int e = 0; e < 999; ++e) automatic.evaluate(a.view(), 1e-3);
+  a.x[2] = x2;  // 3.5 base skins back, more than the narrowed skin of 2.4 base skins
+  automatic.evaluate(a.view(), 1e-3);
+  EXPECT_EQ(automatic.rebuilds(), 8u);
   EXPECT_DOUBLE_EQ(automatic.skin(), 3.0 * base / 1.25);
   // A fixed skin never changes. Pairs saved with a skin outside the automatic range (or another
   // fixed skin) are rebuilt at the next evaluation, with the same forces.

@@ -297,7 +297,7 @@ class ContactModel final : public ForceContributor {
   static constexpr double skin_factor = 1.25;
   static constexpr double skin_widest = 3.0;
   static constexpr std::uint64_t skin_short_interval = 250;
-  static constexpr std::uint64_t skin_long_interval = 20000;
+  static constexpr std::uint64_t skin_long_interval = 1000;
   double base_skin_ = 0.0;
   bool adaptive_skin_ = false;
   std::uint64_t last_rebuild_ = 0;  // evaluations_ at the last build

@@ -255,14 +255,14 @@ int command_run(const RunOptions& o) {
          dir.string());
   }
   std::unique_ptr<Case> c = build_case(config);
+  const std::string hash = model_hash(c->model);
   // A fork's checkpoint is read and checked before anything is written.
+  const fs::path from = source / "checkpoint.h5";  // a fork's source checkpoint
   std::optional<Checkpoint> fork_checkpoint;
   double forked_dt = 0.0;  // the source's dt (a fork)
   if (forked) {
-    const fs::path from = source / "checkpoint.h5";
     fork_checkpoint = read_checkpoint(from.string());
     const Checkpoint& cp = *fork_checkpoint;
-    const std::string hash = model_hash(c->model);
     if (cp.model_hash != hash) {
       fail(
           "checkpoint '{}' belongs to another model (hash {} != {}): the source's config.toml or gouge "
@@ -317,12 +317,10 @@ int command_run(const RunOptions& o) {
   State state = State::at_rest(model);
   Stepper stepper(model, state, c->dt);
   stepper.set_composite_every(c->composite_every);
-  const std::string hash = model_hash(model);
   const fs::path checkpoint_path = dir / "checkpoint.h5";
   const fs::path series_path = dir / "timeseries.h5";
   std::uint64_t rows = 0, snapshots = 0;
   if (forked) {
-    const fs::path from = source / "checkpoint.h5";
     Checkpoint& cp = *fork_checkpoint;
     state = std::move(cp.state);
     stepper.restore(cp.stepper, true);

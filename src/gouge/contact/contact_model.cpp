@@ -54,7 +54,7 @@ __attribute__((noinline)) std::size_t wake_pass(const Target* targets, std::size
                                                 float* wake, float* wake_own, const double* body_travel,
                                                 const double* body_moved, double travel2, double extra,
                                                 double bmax, bool wake_all, Index* awake) {
-  constexpr Index several_bodies = ~Index{0};
+  constexpr Index several_bodies = ~Index{0};            // = ContactModel::several_bodies
   constexpr std::uint32_t minus_infinity = 0xff800000u;  // the bits of -inf (float)
   const std::uint32_t may_sleep = wake_all ? 0u : ~0u;
   std::size_t na = 0;

@@ -135,7 +135,6 @@ void NodeGather::add(const double* bx, const double* by, double* fx, double* fy)
         break;
     }
   }
-#pragma omp barrier
 }
 
 }  // namespace gouge

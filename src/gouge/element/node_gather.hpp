@@ -36,7 +36,8 @@ struct NodeGather {
 
   // fx[node[k]] += bx[s] for the slots s of node[k] in order (the same for y): each node's sum is
   // the one of a loop over node/begin/slot, bit for bit. Call inside an OpenMP parallel region
-  // (work-shared loops, a barrier at the end) or outside one.
+  // (work-shared loops without a barrier at the end: the sums are complete at the caller's next
+  // barrier, e.g. the region's end) or outside one.
   void add(const double* bx, const double* by, double* fx, double* fy) const;
 
   // Fills groups, grouped_node and grouped_slot from node, begin and slot.

@@ -553,6 +553,79 @@ TEST(ContactModel, SetPartSharesRejectsNonPositiveShares) {
   EXPECT_THROW(contact.set_part_shares({-1.0, 2.0}), gouge::Error);
 }
 
+// The parts' chain of ContactModel::evaluate_checked, simulated: part k's narrow phase takes
+// c[k] x[k] s from the start, its adding d[k] x[k] s from when both it and part k - 1 are done.
+// Returns the time the last part is done and each part's wait before its adding.
+double chain_finish(const std::vector<double>& c, const std::vector<double>& d, const std::vector<double>& x,
+                    std::vector<double>* waits = nullptr) {
+  double done = 0.0;
+  if (waits) waits->clear();
+  for (std::size_t k = 0; k < x.size(); ++k) {
+    const double narrow = c[k] * x[k];
+    if (waits) waits->push_back(std::max(0.0, done - narrow));
+    done = std::max(done, narrow) + d[k] * x[k];
+  }
+  return done;
+}
+
+using V = std::vector<double>;
+
+TEST(ChainPartShares, TwoEqualPartsBySpeedAndAddingTime) {
+  // Equal speeds, adding a tenth of the narrow time: part 1 gets 1.1 times part 0's candidates
+  // (hand calculation: x1 / x0 = 1 + d/c), so that its narrow phase ends as part 0 has added.
+  const std::vector<double> s = gouge::chain_part_shares(V{2.0, 2.0}, V{0.2, 0.2}, V{1000.0, 1000.0});
+  ASSERT_EQ(s.size(), 2u);
+  EXPECT_NEAR(s[0], 1.0 / 2.1, 1e-15);
+  EXPECT_NEAR(s[1], 1.1 / 2.1, 1e-15);
+  // Without adding time: equal narrow times, i.e. shares in proportion to the speeds.
+  const std::vector<double> t = gouge::chain_part_shares(V{1.0, 3.0}, V{0.0, 0.0}, V{300.0, 300.0});
+  ASSERT_EQ(t.size(), 2u);
+  EXPECT_NEAR(t[0], 0.75, 1e-15);
+  EXPECT_NEAR(t[1], 0.25, 1e-15);
+}
+
+TEST(ChainPartShares, NoPartWaitsAndNoOtherSplitFinishesSooner) {
+  gouge::Rng rng(17);
+  for (int trial = 0; trial < 50; ++trial) {
+    const std::size_t np = 2 + rng.below(4);
+    std::vector<double> c(np), d(np), narrow(np), add(np), measured(np);
+    for (std::size_t k = 0; k < np; ++k) {
+      // Speeds within a factor 2 (the split's clamp), adding up to 30 % of the narrow time: a
+      // later part's adding is then always faster than an earlier one's narrow phase, where the
+      // split without waits is the fastest (chain_part_shares).
+      c[k] = rng.uniform(0.7, 1.4);         // s per candidate
+      d[k] = c[k] * rng.uniform(0.0, 0.3);  // adding
+      measured[k] = rng.uniform(100.0, 1000.0);
+      narrow[k] = c[k] * measured[k];
+      add[k] = d[k] * measured[k];
+    }
+    const std::vector<double> s = gouge::chain_part_shares(narrow, add, measured);
+    ASSERT_EQ(s.size(), np);
+    std::vector<double> waits;
+    const double best = chain_finish(c, d, s, &waits);
+    for (std::size_t k = 1; k < np; ++k) EXPECT_LT(waits[k], 1e-12 * best) << "part " << k;
+    // Moving 1 % of the candidates between any two parts finishes no sooner.
+    for (std::size_t a = 0; a < np; ++a) {
+      for (std::size_t b = 0; b < np; ++b) {
+        if (a == b) continue;
+        std::vector<double> moved = s;
+        moved[a] -= 0.01 * s[a];
+        moved[b] += 0.01 * s[a];
+        EXPECT_GE(chain_finish(c, d, moved), best * (1.0 - 1e-12)) << a << " -> " << b;
+      }
+    }
+  }
+}
+
+TEST(ChainPartShares, RejectsTimingsThatMeanNothing) {
+  EXPECT_TRUE(gouge::chain_part_shares(V{1.0, 0.0}, V{0.1, 0.1}, V{10.0, 10.0}).empty());
+  EXPECT_TRUE(gouge::chain_part_shares(V{1.0, 1.0}, V{-0.1, 0.1}, V{10.0, 10.0}).empty());
+  EXPECT_TRUE(gouge::chain_part_shares(V{1.0, INFINITY}, V{0.1, 0.1}, V{10.0, 10.0}).empty());
+  EXPECT_TRUE(gouge::chain_part_shares(V{1.0, 1.0}, V{0.1, 0.1}, V{10.0, 0.0}).empty());
+  EXPECT_TRUE(gouge::chain_part_shares(V{1.0}, V{0.1, 0.1}, V{10.0}).empty());
+  EXPECT_TRUE(gouge::chain_part_shares(V{}, V{}, V{}).empty());
+}
+
 TEST(ContactModel, RestartGivesTheSameResult) {
   const std::vector<double> straight = run_collision(1, 400, false);
   const std::vector<double> restarted = run_collision(1, 400, true);

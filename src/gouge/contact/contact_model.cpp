@@ -329,30 +329,59 @@ void ContactModel::set_part_shares(std::vector<double> shares) {
   parts_ = 0;  // split again at the next evaluation
 }
 
+std::vector<double> chain_part_shares(std::span<const double> narrow_seconds,
+                                      std::span<const double> add_seconds,
+                                      std::span<const double> candidates) {
+  // Part k's narrow phase ends as part k - 1 has added its forces, so that no part waits and the
+  // last finishes first: with c_k and d_k the seconds per candidate of part k's narrow phase and
+  // of its adding, x_k its candidates and F_k the time part k has added its forces by,
+  // c_k x_k = F_{k-1} and F_k = F_{k-1} + d_k x_k = F_{k-1} (1 + d_k / c_k); so x_k is
+  // proportional to F_{k-1} / c_k (F_{-1} = 1), equal narrow times when adding costs nothing.
+  const std::size_t np = candidates.size();
+  if (np == 0 || narrow_seconds.size() != np || add_seconds.size() != np) return {};
+  std::vector<double> x(np, 0.0);
+  double f = 1.0, sum = 0.0;
+  for (std::size_t k = 0; k < np; ++k) {
+    if (!(narrow_seconds[k] > 0.0) || !(candidates[k] > 0.0) || !(add_seconds[k] >= 0.0) ||
+        !std::isfinite(narrow_seconds[k]) || !std::isfinite(add_seconds[k]))
+      return {};
+    x[k] = f * candidates[k] / narrow_seconds[k];
+    f *= 1.0 + add_seconds[k] / narrow_seconds[k];
+    sum += x[k];
+  }
+  for (double& v : x) v /= sum;
+  return x;
+}
+
+std::vector<double> ContactModel::target_part_shares() const {
+  if (part_steps_ < 64) return {};  // too few evaluations since the split for a timing that means anything
+  return chain_part_shares(part_seconds_, part_scatter_seconds_, part_candidates_);
+}
+
 void ContactModel::update_part_shares() {
   const std::size_t np = static_cast<std::size_t>(parts_);
   if (fixed_shares_ && part_share_.size() == np) return;
-  if (part_share_.size() != np || part_seconds_.size() != np || part_candidates_.size() != np) {
-    part_share_.assign(np, 1.0 / static_cast<double>(np));
+  if (part_share_.size() != np) {
+    // Back to a thread count used before: its last split.
+    const auto known = shares_by_parts_.find(parts_);
+    if (known != shares_by_parts_.end()) {
+      part_share_ = known->second;
+    } else {
+      part_share_.assign(np, 1.0 / static_cast<double>(np));
+    }
     return;
   }
-  // Too few evaluations since the last split for a timing that means anything: keep it.
-  if (part_steps_ < 64) return;
-  std::vector<double> speed(np, 0.0);
-  double sum = 0.0;
-  for (std::size_t k = 0; k < np; ++k) {
-    if (!(part_seconds_[k] > 0.0) || !(part_candidates_[k] > 0.0)) return;
-    speed[k] = part_candidates_[k] / part_seconds_[k];
-    sum += speed[k];
-  }
+  const std::vector<double> target = target_part_shares();
+  if (target.empty()) return;
   const double equal = 1.0 / static_cast<double>(np);
   double total = 0.0;
   for (std::size_t k = 0; k < np; ++k) {
-    const double share = 0.5 * part_share_[k] + 0.5 * speed[k] / sum;
+    const double share = 0.25 * part_share_[k] + 0.75 * target[k];
     part_share_[k] = std::clamp(share, 0.5 * equal, 2.0 * equal);
     total += part_share_[k];
   }
   for (double& share : part_share_) share /= total;
+  shares_by_parts_[parts_] = part_share_;
 }
 
 void ContactModel::prepare_parts(int parts) {
@@ -363,6 +392,7 @@ void ContactModel::prepare_parts(int parts) {
   part_begin_.resize(np + 1);
   for (int k = 0; k <= parts; ++k) part_begin_[static_cast<std::size_t>(k)] = candidate_split(k, parts);
   part_seconds_.assign(np, 0.0);
+  part_scatter_seconds_.assign(np, 0.0);
   part_candidates_.resize(np);
   for (std::size_t k = 0; k < np; ++k)
     part_candidates_[k] =
@@ -623,6 +653,7 @@ void ContactModel::evaluate_checked(const NodeView& view, double dt) {
       if (timed) part_seconds_[k] += std::chrono::duration<double>(clock::now() - start).count();
 #pragma omp ordered
       {
+        const clock::time_point added = timed ? clock::now() : clock::time_point{};
         for (double w : late) dissipated += w;
         for (const ContactPoint& p : out) {
           const double wa = 1.0 - p.s, wb = p.s;
@@ -637,10 +668,23 @@ void ContactModel::evaluate_checked(const NodeView& view, double dt) {
           potential += p.energy;
         }
         history_next_.insert(history_next_.end(), history_out.begin(), history_out.end());
+        if (timed) part_scatter_seconds_[k] += std::chrono::duration<double>(clock::now() - added).count();
       }
     }
   }
   ++part_steps_;
+  // Split again between builds where the timings call for another split: after 64 evaluations
+  // (the first usable timing), then every resplit_every, when a part's share would change by more
+  // than 1 % of the candidates. (Results do not depend on the split.)
+  if (parts > 1 && !fixed_shares_ && (part_steps_ == 64 || part_steps_ % resplit_every == 0)) {
+    const std::vector<double> target = target_part_shares();
+    for (std::size_t k = 0; k < target.size() && k < part_share_.size(); ++k) {
+      if (std::abs(target[k] - part_share_[k]) > 0.01) {
+        parts_ = 0;  // prepare_parts at the next evaluation
+        break;
+      }
+    }
+  }
   history_overflows_ += overflows;
   visits_ += visits;
   wake_all_ = false;

@@ -51,6 +51,8 @@
 
 #include <array>
 #include <cstdint>
+#include <map>
+#include <span>
 #include <vector>
 
 #include "gouge/contact/broad_phase.hpp"
@@ -79,6 +81,18 @@ struct ContactPoint {
   Vec2 force;                     // on the target point, f_N n + friction (N)
   double energy = 0.0;            // (1/2) k_p h^2 (J)
 };
+
+// The split of the narrow phase among parts that add their forces one after the other, each once
+// its own narrow phase and the part before it are done (ContactModel): shares (sum 1) of the
+// candidates such that each part's narrow phase ends as the part before has added its forces,
+// from each part's narrow-phase seconds, adding seconds and candidates over the same evaluations.
+// With equal speeds, part k gets (1 + d/c)^k times part 0's share (d/c: adding over narrow time).
+// No other split finishes sooner while a later part adds a candidate's forces faster than an
+// earlier part's narrow phase takes a candidate (adding is about a tenth of the narrow time).
+// Empty where a time or count is not positive and finite.
+std::vector<double> chain_part_shares(std::span<const double> narrow_seconds,
+                                      std::span<const double> add_seconds,
+                                      std::span<const double> candidates);
 
 // Summed contact force between two bodies in the last evaluation.
 struct BodyPairForce {
@@ -333,11 +347,14 @@ class ContactModel final : public ForceContributor {
   // held, which made its narrow phase twice as slow. Set up by prepare_parts() after a build or
   // when the thread count changes.
   //
-  // The ranges are balanced by measured speed: each part's narrow phase is timed, and at every
-  // build the split gives each part candidates in proportion to the candidates per second it
-  // managed since the last one (part_share_, smoothed and kept within a factor 2 of an equal
-  // split). A core that the host slows down then gets less of the work. Results do not depend on
-  // the split: the buffers are joined in target order whatever the ranges.
+  // The ranges are balanced by measured speed: each part's narrow phase and the adding of its
+  // forces are timed, and the split gives each part the candidates that chain_part_shares finds
+  // from those timings (part_share_, smoothed and kept within a factor 2 of an equal split): the
+  // parts add their forces one after the other, so the later parts get more of the narrow phase.
+  // A core that the host slows down then gets less of the work. The split is made again at every
+  // build, and between builds after 64 evaluations and then every resplit_every where a share
+  // would change by more than 0.01; a thread count used before starts from its last split.
+  // Results do not depend on the split: the buffers are joined in target order whatever the ranges.
   int parts_ = 0;
   std::vector<Index> part_begin_;
   std::vector<PerThread<Index>> part_contactors_;
@@ -354,8 +371,12 @@ class ContactModel final : public ForceContributor {
   // Per part: its targets that have candidates, in order, with their smallest gap and body (the
   // narrow phase visits these only, not every contact triangle of its range).
   std::vector<PerThread<ActiveTarget>> part_targets_;
-  std::vector<double> part_share_;       // fraction of the candidates for each part, sum 1
-  std::vector<double> part_seconds_;     // narrow-phase time of each part since prepare_parts
+  std::vector<double> part_share_;                      // fraction of the candidates for each part, sum 1
+  std::vector<double> part_seconds_;                    // narrow-phase time of each part since prepare_parts
+  std::vector<double> part_scatter_seconds_;            // time of each part adding its forces since then
+  std::map<int, std::vector<double>> shares_by_parts_;  // the last split for each part count
+  static constexpr std::uint64_t resplit_every = 4096;  // evaluations between checks of the split
+  std::vector<double> target_part_shares() const;
   std::vector<double> part_candidates_;  // candidates of each part at prepare_parts
   std::uint64_t part_steps_ = 0;         // evaluations since prepare_parts
   bool fixed_shares_ = false;            // set_part_shares

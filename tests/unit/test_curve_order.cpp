@@ -261,3 +261,66 @@ TEST(CurveOrder, FaultGougePlatesAreTheSameMeshInEitherNumbering) {
 }
 
 }  // namespace
+
+namespace {
+
+// Node order "columns" against "rows": the same bodies (by name: the same grain at the same place
+// with the same mesh), the grains column by column, each plate the same mesh along its curve
+// backwards, so that its first nodes are in its right half and its last ones in its left half.
+TEST(CurveOrder, FaultGougeColumnsAreTheSameModelInAnotherOrder) {
+  gouge::FaultGougeGeometry g;
+  g.rows = 3;
+  g.columns = 8;
+  g.plate_width = 0.06;
+  g.plate_height = 0.02;
+  g.foam_width = 10e-3;
+  g.sensors_per_row = 5;
+  g.far_element = 4e-3;
+  g.refine_distance = 5e-3;
+  const gouge::FaultGougeMaterials mats = gouge::FaultGougeMaterials::paper();
+  gouge::FaultGougeModel rows = gouge::build_fault_gouge(g, mats);
+  g.node_order = gouge::FaultGougeGeometry::NodeOrder::columns;
+  gouge::FaultGougeModel columns = gouge::build_fault_gouge(g, mats);
+  const gouge::Mesh &a = rows.model.mesh, &b = columns.model.mesh;
+  ASSERT_EQ(a.bodies.size(), b.bodies.size());
+  ASSERT_EQ(a.node_count(), b.node_count());
+  // Every body by name: the same nodes as points, in the same order for all but the plates.
+  std::map<std::string, Index> in_b;
+  for (Index k = 0; k < b.bodies.size(); ++k) in_b[b.bodies[k].name] = k;
+  for (const gouge::Body& ba : a.bodies) {
+    ASSERT_TRUE(in_b.count(ba.name)) << ba.name;
+    const gouge::Body& bb = b.bodies[in_b[ba.name]];
+    ASSERT_EQ(ba.node_end - ba.node_begin, bb.node_end - bb.node_begin) << ba.name;
+    std::multiset<std::pair<double, double>> pa, pb;
+    for (Index v = 0; v < ba.node_end - ba.node_begin; ++v) {
+      pa.insert({a.x0[ba.node_begin + v], a.y0[ba.node_begin + v]});
+      pb.insert({b.x0[bb.node_begin + v], b.y0[bb.node_begin + v]});
+      if (ba.kind != gouge::BodyKind::plate) {
+        EXPECT_EQ(a.x0[ba.node_begin + v], b.x0[bb.node_begin + v]) << ba.name;
+        EXPECT_EQ(a.y0[ba.node_begin + v], b.y0[bb.node_begin + v]) << ba.name;
+      }
+    }
+    EXPECT_EQ(pa, pb) << ba.name;
+  }
+  // The grains column by column: grain_{row * columns + column} at body first_grain + column * rows + row.
+  for (int i = 0; i < g.columns; ++i) {
+    for (int j = 0; j < g.rows; ++j) {
+      const Index body = columns.first_grain + static_cast<Index>(i * g.rows + j);
+      EXPECT_EQ(b.bodies[body].name, "grain_" + std::to_string(j * g.columns + i));
+    }
+  }
+  // Each plate backwards along its curve: its first nodes right of its middle, its last left.
+  for (Index plate : {columns.bottom_plate, columns.top_plate}) {
+    const gouge::Body& body = b.bodies[plate];
+    const Index n = body.node_end - body.node_begin, tenth = n / 10;
+    double first = 0.0, last = 0.0;
+    for (Index v = 0; v < tenth; ++v) {
+      first += b.x0[body.node_begin + v];
+      last += b.x0[body.node_end - 1 - v];
+    }
+    EXPECT_GT(first / tenth, 0.5 * g.plate_width) << body.name;
+    EXPECT_LT(last / tenth, 0.5 * g.plate_width) << body.name;
+  }
+}
+
+}  // namespace

@@ -9,6 +9,9 @@
 #include <bit>
 #include <chrono>
 #include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <string>
 #include <map>
 
 #include "gouge/contact/contact_law.hpp"
@@ -384,13 +387,59 @@ void ContactModel::update_part_shares() {
   shares_by_parts_[parts_] = part_share_;
 }
 
+void ContactModel::set_node_threads(std::span<const std::uint8_t> node_thread, int threads) {
+  if (!node_thread.empty() && node_thread.size() != contact_slot_.size())
+    fail("contact: a thread for {} nodes, the mesh has {}", node_thread.size(), contact_slot_.size());
+  node_thread_.assign(node_thread.begin(), node_thread.end());
+  node_threads_ = node_thread.empty() ? 0 : threads;
+  parts_ = 0;  // split again at the next evaluation
+}
+
 void ContactModel::prepare_parts(int parts) {
-  const Index n = ct_.size();
   const std::size_t np = static_cast<std::size_t>(parts);
   parts_ = parts;
+  parts_by_threads_ = false;
   update_part_shares();
   part_begin_.resize(np + 1);
   for (int k = 0; k <= parts; ++k) part_begin_[static_cast<std::size_t>(k)] = candidate_split(k, parts);
+  setup_parts();
+}
+
+void ContactModel::prepare_parts_by_threads() {
+  const Index n = ct_.size();
+  const int threads = node_threads_;
+  // Runs of targets of one thread, the short ones joined to the run before.
+  std::vector<std::pair<Index, std::uint8_t>> runs;  // (first target, thread)
+  for (Index t = 0; t < n;) {
+    const std::uint8_t owner = node_thread_[ct_.nodes[t][0]];
+    Index end = t + 1;
+    while (end < n && node_thread_[ct_.nodes[end][0]] == owner) ++end;
+    if (runs.empty() || (end - t >= min_thread_run && runs.back().second != owner)) runs.push_back({t, owner});
+    t = end;
+  }
+  part_begin_.assign(1, 0);
+  int part = 0;  // the part of the current run: thread part % threads
+  for (const auto& [first, owner] : runs) {
+    while (part % threads != owner) {
+      ++part;
+      part_begin_.push_back(first);
+    }
+  }
+  part_begin_.push_back(n);
+  parts_ = part + 1;
+  parts_by_threads_ = true;
+  if (std::getenv("GOUGE_SPLIT_DEBUG")) {
+    std::string o;
+    for (int k = 0; k < parts_; ++k) o += std::to_string(adjacency_begin_[part_begin_[k + 1]] - adjacency_begin_[part_begin_[k]]) + "(" + std::to_string(part_begin_[k + 1] - part_begin_[k]) + ") ";
+    std::fprintf(stderr, "contact parts by threads: %s\n", o.c_str());
+  }
+  setup_parts();
+}
+
+void ContactModel::setup_parts() {
+  const Index n = ct_.size();
+  const std::size_t np = static_cast<std::size_t>(parts_);
+  const int parts = parts_;
   part_seconds_.assign(np, 0.0);
   part_scatter_seconds_.assign(np, 0.0);
   part_candidates_.resize(np);
@@ -509,8 +558,13 @@ void ContactModel::evaluate_checked(const NodeView& view, double dt) {
 
   // The targets in contiguous parts, one per thread (prepare_parts).
   const Index n = ct_.size();
-  const int parts = n > parallel_threshold / 4 ? omp_get_max_threads() : 1;
-  if (parts != parts_) prepare_parts(parts);
+  if (node_threads_ > 1 && node_threads_ == omp_get_max_threads() && n > parallel_threshold / 4) {
+    if (parts_ == 0 || !parts_by_threads_) prepare_parts_by_threads();
+  } else {
+    const int wanted = n > parallel_threshold / 4 ? omp_get_max_threads() : 1;
+    if (wanted != parts_ || parts_by_threads_) prepare_parts(wanted);
+  }
+  const int parts = parts_;
 
   // Frictional work, by the trapezoidal rule of the Stepper's ledger: step m's tangential forces do
   // work f^m . (v^{m-1/2} + v^{m+1/2}) dt / 2. The half with v^{m+1/2} is only known now (these

@@ -132,6 +132,9 @@ class ContactModel final : public ForceContributor {
   void after_update(const State& state, const StepMoves& moves) override;
   double potential_energy() const override { return potential_; }
   double dissipated_last_step() const override { return dissipated_; }
+  // With the Stepper's split of the nodes among the threads (a team of `threads`), the targets go
+  // to the parts by their nodes' threads (prepare_parts_by_threads) instead of by candidate counts.
+  void set_node_threads(std::span<const std::uint8_t> node_thread, int threads) override;
 
   // The same as add_forces, without a State (tests, tools): the skin check always reads every
   // contact node.
@@ -381,6 +384,17 @@ class ContactModel final : public ForceContributor {
   std::uint64_t part_steps_ = 0;         // evaluations since prepare_parts
   bool fixed_shares_ = false;            // set_part_shares
   void prepare_parts(int parts);
+  // Parts by the nodes' threads: the targets in runs of one thread (the thread of a target's first
+  // node; runs shorter than min_thread_run targets join the run before), each run a part, the
+  // parts numbered so that part k falls to thread k % threads in the ordered loop (empty parts
+  // between where needed). Each thread then computes the contacts of the targets in its slab,
+  // which read and load mostly its own nodes; the parts' forces still join in target order.
+  void prepare_parts_by_threads();
+  void setup_parts();  // the parts' lists for part_begin_
+  static constexpr Index min_thread_run = 32;
+  std::vector<std::uint8_t> node_thread_;  // set_node_threads
+  int node_threads_ = 0;
+  bool parts_by_threads_ = false;
   void update_part_shares();
   std::vector<std::uint8_t> body_kind_;  // per body
   // Friction history of the last evaluation: one entry per (target point, contactor body) in

@@ -128,11 +128,11 @@ inline Mat2 sub_stress(const LawConstants& c, const SubKinematics& q, double g, 
 
 // Viscous batches: element by element, into the force slots.
 double composite_batch_viscous(const CompositeSet& s, const ElementBatch& batch, const LawConstants& c,
-                               double thickness, const NodeView& v) {
+                               double thickness, const NodeView& v, const ThreadRuns* split) {
   const double half_t = 0.5 * thickness;
   double power = 0.0;
-#pragma omp for schedule(static) nowait
-  for (unsigned i = batch.begin; i < batch.end; ++i) {
+  for_my_items(split, CompositeSet::lanes, batch.begin, batch.end, [&](std::size_t e) {
+    const unsigned i = static_cast<unsigned>(e);
     Vec2 p[6], u[6];
     gather(s, i, v, p, u, true);
     SubKinematics k[4];
@@ -157,7 +157,7 @@ double composite_batch_viscous(const CompositeSet& s, const ElementBatch& batch,
       s.force_x[CompositeSet::slot(kk, i)] = f[kk].x;
       s.force_y[CompositeSet::slot(kk, i)] = f[kk].y;
     }
-  }
+  });
   return power;
 }
 
@@ -282,7 +282,7 @@ template <StressLaw Law>
 // a neighbouring batch only the batch's own lanes are stored.
 template <StressLaw Law>
 void composite_batch_elastic(const CompositeSet& s, const ElementBatch& batch, const LawConstants& c,
-                             double thickness, const NodeView& v) {
+                             double thickness, const NodeView& v, const ThreadRuns* split) {
   constexpr std::size_t w = CompositeSet::lanes;
   const double half_t = 0.5 * thickness;
   const double mu = c.mu, lambda = c.lambda;
@@ -293,8 +293,7 @@ void composite_batch_elastic(const CompositeSet& s, const ElementBatch& batch, c
   double* fy = s.force_y.data();
   const std::size_t begin = batch.begin, end = batch.end;
   const std::size_t first = begin / w, last = (end + w - 1) / w;
-#pragma omp for schedule(static) nowait
-  for (std::size_t k = first; k < last; ++k) {
+  for_my_items(split, 1, first, last, [=](std::size_t k) {  // by value: see Stepper::step
     v4d e[12];
     composite_block_elastic<Law>(blocks[k], x, y, mu, lambda, half_t, e);
     double* ox = fx + k * 6 * w;
@@ -313,14 +312,32 @@ void composite_batch_elastic(const CompositeSet& s, const ElementBatch& batch, c
         }
       }
     }
-  }
+  });
 }
 
 }  // namespace
 
+CompositeSplit split_composite_set(const CompositeSet& s, std::span<const std::uint8_t> node_owner,
+                                   int threads) {
+  CompositeSplit split;
+  std::vector<std::uint8_t> owner(s.blocks.size(), 0);
+  std::vector<Index> nodes;
+  for (std::size_t k = 0; k < s.blocks.size(); ++k) {
+    nodes.clear();
+    for (std::size_t l = 0; l < CompositeSet::lanes && k * CompositeSet::lanes + l < s.size(); ++l) {
+      for (std::size_t node = 0; node < 6; ++node) nodes.push_back(s.blocks[k].n[node][l]);
+    }
+    owner[k] = majority_owner(nodes, node_owner, threads);
+  }
+  split.blocks = runs_by_owner(owner, threads);
+  split.gather = s.gather.split_by_owner(node_owner, threads);
+  return split;
+}
+
 double add_composite_forces(const CompositeSet& s, std::span<const LawConstants> laws, double thickness,
-                            const NodeView& view) {
+                            const NodeView& view, const CompositeSplit* split) {
   if (s.size() == 0) return 0.0;
+  const ThreadRuns* runs = split ? &split->blocks : nullptr;
   double power = 0.0;
   const std::size_t nb = s.batches.size();
 #pragma omp parallel reduction(+ : power) if (s.size() >= s.parallel_threshold)
@@ -329,24 +346,24 @@ double add_composite_forces(const CompositeSet& s, std::span<const LawConstants>
       const ElementBatch& batch = s.batches[b];
       const LawConstants& c = laws[batch.law];
       if (c.eta > 0.0) {
-        power += composite_batch_viscous(s, batch, c, thickness, view);
+        power += composite_batch_viscous(s, batch, c, thickness, view, runs);
       } else {
         switch (c.law) {
           case StressLaw::munjiza:
-            composite_batch_elastic<StressLaw::munjiza>(s, batch, c, thickness, view);
+            composite_batch_elastic<StressLaw::munjiza>(s, batch, c, thickness, view, runs);
             break;
           case StressLaw::y_compat:
-            composite_batch_elastic<StressLaw::y_compat>(s, batch, c, thickness, view);
+            composite_batch_elastic<StressLaw::y_compat>(s, batch, c, thickness, view, runs);
             break;
           case StressLaw::neo_hookean:
-            composite_batch_elastic<StressLaw::neo_hookean>(s, batch, c, thickness, view);
+            composite_batch_elastic<StressLaw::neo_hookean>(s, batch, c, thickness, view, runs);
             break;
         }
       }
     }
     // Every element's slots are written: add them to the nodes.
 #pragma omp barrier
-    s.gather.add(s.force_x.data(), s.force_y.data(), view.fx, view.fy);
+    (split ? split->gather : s.gather).add(s.force_x.data(), s.force_y.data(), view.fx, view.fy);
   }
   return power;
 }

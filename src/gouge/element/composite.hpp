@@ -12,6 +12,7 @@
 #include "gouge/core/vec2.hpp"
 #include "gouge/element/node_gather.hpp"
 #include "gouge/element/node_view.hpp"
+#include "gouge/element/thread_split.hpp"
 #include "gouge/material/material.hpp"
 #include "gouge/mesh/mesh.hpp"
 
@@ -57,10 +58,20 @@ struct CompositeSet {
 CompositeSet build_composite_set(const Mesh& mesh, std::span<const Index> body_law,
                                  std::span<const Index> subset = {});
 
+// The set's work split among the threads by the nodes' threads (thread_split.hpp): each block of
+// `lanes` elements goes to the thread of most of its nodes, each gathered node to its own thread.
+struct CompositeSplit {
+  ThreadRuns blocks;
+  NodeGather gather;
+};
+CompositeSplit split_composite_set(const CompositeSet& set, std::span<const std::uint8_t> node_owner,
+                                   int threads);
+
 // Adds internal forces to view.fx/fy; returns the viscous dissipation rate in W (rates and areas
-// on the configuration x - view.rate_lag * v, see NodeView).
+// on the configuration x - view.rate_lag * v, see NodeView). With `split`, the threads of a team
+// of split->blocks.threads take the work it gives them.
 double add_composite_forces(const CompositeSet& set, std::span<const LawConstants> laws, double thickness,
-                            const NodeView& view);
+                            const NodeView& view, const CompositeSplit* split = nullptr);
 
 double composite_strain_energy(const CompositeSet& set, std::span<const LawConstants> laws, double thickness,
                                const double* x, const double* y);

@@ -380,15 +380,34 @@ void grain_block(const CstSet& s, std::size_t q, double mu, double lambda, doubl
 
 }  // namespace
 
+CstSplit split_cst_set(const CstSet& s, std::span<const std::uint8_t> node_owner, int threads) {
+  CstSplit split;
+  std::vector<std::uint8_t> owner(s.grain_blocks.size(), 0);
+  std::vector<Index> nodes;
+  const Index per = static_cast<Index>(s.grain.nodes());
+  for (std::size_t q = 0; q < s.grain_blocks.size(); ++q) {
+    const CstSet::GrainBlock& b = s.grain_blocks[q];
+    nodes.clear();
+    for (unsigned l = 0; l < b.lanes; ++l) {
+      for (Index k = 0; k < per; ++k) nodes.push_back(b.base[l] + k);
+    }
+    owner[q] = majority_owner(nodes, node_owner, threads);
+  }
+  split.grain_blocks = runs_by_owner(owner, threads);
+  split.gather = s.gather.split_by_owner(node_owner, threads);
+  split.rest_gather = s.rest_gather.split_by_owner(node_owner, threads);
+  return split;
+}
+
 double add_cst_forces(const CstSet& s, std::span<const LawConstants> laws, double thickness,
-                      const NodeView& view) {
+                      const NodeView& view, const CstSplit* split) {
   if (s.size() == 0) return 0.0;
   double power = 0.0;
   bool grains = !s.grain_blocks.empty();
   for (unsigned law : s.grain_laws) grains = grains && !(laws[law].eta > 0.0);
   // The element ranges into slots and the nodes to gather: all of them, or those beside the grains.
   const std::vector<ElementBatch>& ranges = grains ? s.rest : s.batches;
-  const NodeGather& gather = grains ? s.rest_gather : s.gather;
+  const NodeGather& gather = split ? (grains ? split->rest_gather : split->gather) : (grains ? s.rest_gather : s.gather);
   const std::size_t nr = ranges.size();
   const std::size_t nq = grains ? s.grain_blocks.size() : 0;
   const double half_t = 0.5 * thickness;
@@ -400,9 +419,9 @@ double add_cst_forces(const CstSet& s, std::span<const LawConstants> laws, doubl
       power += c.eta > 0.0 ? cst_batch_law<true>(s, batch, c, thickness, view)
                            : cst_batch_law<false>(s, batch, c, thickness, view);
     }
-    // The grains' nodes take no slot: no other element writes them.
-#pragma omp for schedule(static) nowait
-    for (std::size_t q = 0; q < nq; ++q) {
+    // The grains' nodes take no slot: no other element writes them. Each thread's blocks, or an
+    // equal share of them.
+    auto grain = [&](std::size_t q) {
       const LawConstants& c = laws[s.grain_blocks[q].law];
       switch (c.law) {
         case StressLaw::munjiza:
@@ -415,6 +434,14 @@ double add_cst_forces(const CstSet& s, std::span<const LawConstants> laws, doubl
           grain_block<StressLaw::neo_hookean>(s, q, c.mu, c.lambda, half_t, view.x, view.y, view.fx, view.fy);
           break;
       }
+    };
+    if (nq > 0 && split && split->grain_blocks.applies()) {
+      for (const auto& [begin, end] : split->grain_blocks.mine()) {
+        for (std::size_t q = begin; q < end; ++q) grain(q);
+      }
+    } else {
+#pragma omp for schedule(static) nowait
+      for (std::size_t q = 0; q < nq; ++q) grain(q);
     }
     // Every slot is written: add them to the nodes.
 #pragma omp barrier

@@ -14,6 +14,7 @@
 #include "gouge/core/vec2.hpp"
 #include "gouge/element/node_gather.hpp"
 #include "gouge/element/node_view.hpp"
+#include "gouge/element/thread_split.hpp"
 #include "gouge/material/material.hpp"
 #include "gouge/mesh/mesh.hpp"
 
@@ -66,11 +67,20 @@ struct CstSet {
 // LawConstants of body b.
 CstSet build_cst_set(const Mesh& mesh, std::span<const Index> body_law);
 
+// The set's work split among the threads by the nodes' threads (thread_split.hpp): each grain
+// block goes to the thread of most of its nodes, each gathered node to its own thread.
+struct CstSplit {
+  ThreadRuns grain_blocks;
+  NodeGather gather, rest_gather;
+};
+CstSplit split_cst_set(const CstSet& set, std::span<const std::uint8_t> node_owner, int threads);
+
 // Adds the internal (elastic + viscous) forces of every element to view.fx/fy (N, thickness t in m).
 // Returns the viscous dissipation rate sum(a t eta D:D) in W, with D and the area a on the
 // configuration x - view.rate_lag * v (see NodeView).
+// With `split`, the threads of a team of split->grain_blocks.threads take the work it gives them.
 double add_cst_forces(const CstSet& set, std::span<const LawConstants> laws, double thickness,
-                      const NodeView& view);
+                      const NodeView& view, const CstSplit* split = nullptr);
 
 // Elastic strain energy sum(A0 t W(F)) in J.
 double cst_strain_energy(const CstSet& set, std::span<const LawConstants> laws, double thickness,

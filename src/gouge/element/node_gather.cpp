@@ -1,5 +1,7 @@
 #include "gouge/element/node_gather.hpp"
 
+#include <omp.h>
+
 #include <algorithm>
 
 #include "gouge/core/error.hpp"
@@ -75,16 +77,44 @@ NodeGather build_node_gather(std::span<const Index> element_nodes, int nodes_per
   return build_node_gather(nodes, nodes_per_element, c, node_count);
 }
 
+NodeGather NodeGather::split_by_owner(std::span<const std::uint8_t> node_owner, int threads) const {
+  if (threads < 1 || threads > 255) fail("node gather: {} threads (1 to 255 allowed)", threads);
+  NodeGather g = *this;
+  g.split_threads = threads;
+  const std::size_t nt = static_cast<std::size_t>(threads);
+  g.thread_offset.assign(groups.size() * (nt + 1), 0);
+  for (std::size_t q = 0; q < groups.size(); ++q) {
+    const Group& grp = groups[q];
+    const std::size_t c = grp.count;
+    Index* out_node = g.grouped_node.data() + grp.first;
+    Index* out_slot = g.grouped_slot.data() + grp.slots;
+    Index* offset = g.thread_offset.data() + q * (nt + 1);
+    Index k = 0;
+    for (std::size_t t = 0; t < nt; ++t) {
+      offset[t] = k;
+      for (Index j = 0; j < grp.size; ++j) {
+        const Index v = grouped_node[grp.first + j];
+        if (node_owner[v] != t) continue;
+        out_node[k] = v;
+        std::copy_n(grouped_slot.begin() + grp.slots + c * j, c, out_slot + c * k);
+        ++k;
+      }
+    }
+    offset[nt] = k;
+    if (k != grp.size) fail("node gather: {} of the {} nodes of a group have a thread below {}", k, grp.size, threads);
+  }
+  return g;
+}
+
 namespace {
 
-// The nodes nd[0 .. m-1] with c slots each (s[c k] ... s[c k + c - 1] for node k), work-shared;
-// c is C when C > 0 (a trip count fixed at compile time), else `count`.
+// The nodes nd[lo .. hi-1] with c slots each (s[c k] ... s[c k + c - 1] for node k); c is C when
+// C > 0 (a trip count fixed at compile time), else `count`.
 template <int C>
-void add_group(Index count, const Index* nd, const Index* s, Index m, const double* bx, const double* by,
-               double* fx, double* fy) {
+void add_group(Index count, const Index* nd, const Index* s, Index lo, Index hi, const double* bx,
+               const double* by, double* fx, double* fy) {
   const Index c = C > 0 ? static_cast<Index>(C) : count;
-#pragma omp for schedule(static) nowait
-  for (Index k = 0; k < m; ++k) {
+  for (Index k = lo; k < hi; ++k) {
     const Index v = nd[k];
     const Index* sk = s + static_cast<std::size_t>(c) * k;
     double x = fx[v], y = fy[v];
@@ -101,37 +131,49 @@ void add_group(Index count, const Index* nd, const Index* s, Index m, const doub
 
 void NodeGather::add(const double* bx, const double* by, double* fx, double* fy) const {
   // Each node is written once, by one thread: the groups' loops need no barrier between them.
-  for (const Group& g : groups) {
+  const std::size_t team = static_cast<std::size_t>(omp_get_num_threads());
+  const std::size_t me = static_cast<std::size_t>(omp_get_thread_num());
+  const bool split = split_threads > 1 && team == static_cast<std::size_t>(split_threads);
+  for (std::size_t q = 0; q < groups.size(); ++q) {
+    const Group& g = groups[q];
     const Index* nd = grouped_node.data() + g.first;
     const Index* s = grouped_slot.data() + g.slots;
     const Index c = g.count;
+    Index lo, hi;
+    if (split) {
+      lo = thread_offset[q * (team + 1) + me];
+      hi = thread_offset[q * (team + 1) + me + 1];
+    } else {
+      lo = static_cast<Index>(g.size * me / team);
+      hi = static_cast<Index>(g.size * (me + 1) / team);
+    }
     switch (c) {
       case 1:
-        add_group<1>(c, nd, s, g.size, bx, by, fx, fy);
+        add_group<1>(c, nd, s, lo, hi, bx, by, fx, fy);
         break;
       case 2:
-        add_group<2>(c, nd, s, g.size, bx, by, fx, fy);
+        add_group<2>(c, nd, s, lo, hi, bx, by, fx, fy);
         break;
       case 3:
-        add_group<3>(c, nd, s, g.size, bx, by, fx, fy);
+        add_group<3>(c, nd, s, lo, hi, bx, by, fx, fy);
         break;
       case 4:
-        add_group<4>(c, nd, s, g.size, bx, by, fx, fy);
+        add_group<4>(c, nd, s, lo, hi, bx, by, fx, fy);
         break;
       case 5:
-        add_group<5>(c, nd, s, g.size, bx, by, fx, fy);
+        add_group<5>(c, nd, s, lo, hi, bx, by, fx, fy);
         break;
       case 6:
-        add_group<6>(c, nd, s, g.size, bx, by, fx, fy);
+        add_group<6>(c, nd, s, lo, hi, bx, by, fx, fy);
         break;
       case 7:
-        add_group<7>(c, nd, s, g.size, bx, by, fx, fy);
+        add_group<7>(c, nd, s, lo, hi, bx, by, fx, fy);
         break;
       case 8:
-        add_group<8>(c, nd, s, g.size, bx, by, fx, fy);
+        add_group<8>(c, nd, s, lo, hi, bx, by, fx, fy);
         break;
       default:
-        add_group<0>(c, nd, s, g.size, bx, by, fx, fy);
+        add_group<0>(c, nd, s, lo, hi, bx, by, fx, fy);
         break;
     }
   }

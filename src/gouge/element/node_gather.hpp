@@ -42,6 +42,15 @@ struct NodeGather {
 
   // Fills groups, grouped_node and grouped_slot from node, begin and slot.
   void group_by_count();
+
+  // A copy whose groups list their nodes thread by thread (node_owner[v]: the thread of node v;
+  // thread_split.hpp), each thread's in the order they had: inside a parallel region of `threads`
+  // threads, add() then gives each thread its own nodes (grouped positions, threads = split_threads:
+  // thread_offset[(threads + 1) g + t] ... [(threads + 1) g + t + 1] - 1 of group g), otherwise
+  // an equal share of each group. Each node's sum is the same either way.
+  NodeGather split_by_owner(std::span<const std::uint8_t> node_owner, int threads) const;
+  int split_threads = 0;
+  std::vector<Index> thread_offset;
 };
 
 // element_nodes: nodes_per_element node indices per element, in the kernel's element order;

@@ -89,6 +89,9 @@ FaultGougeParams read_fault_gouge(Config& config) {
   g.plate_order = m.get_string("plate_order", "curve", {"curve", "gmsh"}) == "gmsh"
                       ? FaultGougeGeometry::PlateOrder::gmsh
                       : FaultGougeGeometry::PlateOrder::curve;
+  g.node_order = m.get_string("node_order", "rows", {"rows", "columns"}) == "columns"
+                     ? FaultGougeGeometry::NodeOrder::columns
+                     : FaultGougeGeometry::NodeOrder::rows;
 
   const FaultGougeMaterials paper = FaultGougeMaterials::paper();
   p.materials.grain = read_material(config, "grain", paper.grain);

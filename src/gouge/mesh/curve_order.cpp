@@ -86,11 +86,15 @@ std::vector<Element> elements_along_curve(const std::vector<Element>& elements,
 
 }  // namespace
 
-void order_along_curve(BodyMesh& body) {
+void order_along_curve(BodyMesh& body, bool reverse) {
   if (body.nodes.size() >= std::numeric_limits<Index>::max())
     fail("order_along_curve: {} nodes exceed the 32-bit index range", body.nodes.size());
   body.tri3 = elements_along_curve(body.tri3, body.nodes);
   body.tri6 = elements_along_curve(body.tri6, body.nodes);
+  if (reverse) {
+    std::reverse(body.tri3.begin(), body.tri3.end());
+    std::reverse(body.tri6.begin(), body.tri6.end());
+  }
 
   // New number of each old node: in the order of first use by the elements, 3-node ones first.
   constexpr Index none = std::numeric_limits<Index>::max();

@@ -25,6 +25,7 @@ std::vector<Index> hilbert_order(const std::vector<Vec2>& points);
 // last, in their order). The geometry, the elements' local node order (so their orientation) and
 // the order within each node set and edge set are kept (a list such as a plate's sensors stays in
 // its order; a set that was sorted by node number is then no longer sorted).
-void order_along_curve(BodyMesh& body);
+// With reverse, along the curve backwards (from its end at the bounding square's lower right).
+void order_along_curve(BodyMesh& body, bool reverse = false);
 
 }  // namespace gouge

@@ -187,7 +187,8 @@ FaultGougeModel build_fault_gouge(const FaultGougeGeometry& g, const FaultGougeM
   // Each plate's elements and nodes along a Hilbert curve (curve) or in Gmsh's numbering.
   auto plate_mesh = [&](double y, bool bottom) {
     BodyMesh m = mesh_arc_polygon_tri6(plate_polygon(g, teeth, y, bottom), opts);
-    if (g.plate_order == FaultGougeGeometry::PlateOrder::curve) order_along_curve(m);
+    if (g.plate_order == FaultGougeGeometry::PlateOrder::curve)
+      order_along_curve(m, g.node_order == FaultGougeGeometry::NodeOrder::columns);
     return m;
   };
   out.bottom_plate = model.mesh.add_body("bottom_plate", BodyKind::plate, plate_mat, plate_mesh(0.0, true));
@@ -201,8 +202,11 @@ FaultGougeModel build_fault_gouge(const FaultGougeGeometry& g, const FaultGougeM
   const BodyMesh small_mesh = grain_12gon(g.small_diameter), large_mesh = grain_12gon(g.large_diameter);
   out.first_grain = static_cast<Index>(model.mesh.bodies.size());
   const double y_first = r_tooth + g.clearance + 0.5 * g.grid;
-  for (int j = 0; j < g.rows; ++j) {
-    for (int i = 0; i < g.columns; ++i) {
+  const bool by_columns = g.node_order == FaultGougeGeometry::NodeOrder::columns;
+  for (int outer = 0; outer < (by_columns ? g.columns : g.rows); ++outer) {
+    for (int inner = 0; inner < (by_columns ? g.rows : g.columns); ++inner) {
+      // Grain k at column i, row j whatever the order in memory (its name, size and place).
+      const int i = by_columns ? outer : inner, j = by_columns ? inner : outer;
       const int k = j * g.columns + i;
       const Vec2 c{out.gouge_start + (i + 0.5) * g.grid, y_first + j * g.grid};
       model.mesh.add_body(fmt::format("grain_{}", k), BodyKind::grain, grain_mat,

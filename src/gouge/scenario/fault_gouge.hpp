@@ -54,6 +54,14 @@ struct FaultGougeGeometry {
   // same mesh either way, results that agree to rounding (not bit for bit).
   enum class PlateOrder : std::uint8_t { curve, gmsh };
   PlateOrder plate_order = PlateOrder::curve;
+  // Order of the grains (and of the plates along their curve) in memory (docs/performance.md,
+  // "Where the second thread's time goes"): rows, the grains row by row from the bottom and each
+  // plate along its curve from the left, as gouge had it before 2026-12-22 (whose checkpoints
+  // need it); columns, the grains column by column from the left and each plate along its curve
+  // from the right, so that the nodes of the left and right halves of the model lie in few
+  // contiguous ranges. Memory order only: the same model, results that agree to rounding.
+  enum class NodeOrder : std::uint8_t { rows, columns };
+  NodeOrder node_order = NodeOrder::rows;
 };
 
 struct FaultGougeMaterials {

@@ -4,6 +4,8 @@
 #pragma once
 
 #include <cstddef>
+#include <cstdint>
+#include <span>
 
 #include "gouge/element/node_view.hpp"
 
@@ -34,6 +36,10 @@ class ForceContributor {
   // Called by Stepper::step after it has updated the positions (state.step is then the new step
   // count), with bounds on how far the nodes moved in that step, e.g. to skip a Verlet-skin check.
   virtual void after_update(const State& /*state*/, const StepMoves& /*moves*/) {}
+  // The thread of each node in the Stepper's loops (element/thread_split.hpp) for teams of
+  // `threads` threads; empty: none. A contributor that shares its work among the threads may
+  // follow it, so that each thread reads and writes the nodes it updates. Called when it changes.
+  virtual void set_node_threads(std::span<const std::uint8_t> /*node_thread*/, int /*threads*/) {}
 };
 
 }  // namespace gouge

@@ -1,14 +1,22 @@
 #include "gouge/solver/stepper.hpp"
 
+#include <omp.h>
+#include <x86intrin.h>
+
 #include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <numeric>
+#include <cstdio>
+#include <cstdlib>
+#include <string>
 
 #include "gouge/core/error.hpp"
 #include "gouge/core/ordered_sum.hpp"
 
 namespace gouge {
+std::vector<double> g_block_cycles; std::vector<std::uint8_t> g_block_thread;
+static struct PrB { ~PrB() { if (!std::getenv("GOUGE_BLOCKS")) return; FILE* f = std::fopen(std::getenv("GOUGE_BLOCKS"), "w"); for (std::size_t k = 0; k < g_block_cycles.size(); ++k) std::fprintf(f, "%zu %d %.0f\n", k, g_block_thread[k], g_block_cycles[k]); std::fclose(f); } } prb;
 
 namespace {
 // Node loops run on one thread below this many nodes (an OpenMP team costs more than it saves).
@@ -108,6 +116,43 @@ Stepper::Stepper(const Model& model, State& state, double dt) : model_(model), s
   }
 }
 
+void Stepper::prepare_split() {
+  const int threads = omp_get_max_threads();
+  split_threads_ = threads;
+  node_thread_.clear();
+  block_threads_ = ThreadRuns{};
+  cst_split_.reset();
+  composite_split_.reset();
+  face_split_.reset();
+  interior_split_.reset();
+  const Index n = model_.mesh.node_count();
+  if (threads > 1 && threads <= 255 && n >= parallel_nodes) {
+    // Slabs of x at the current positions; the special nodes go to thread 0, which updates them
+    // before and after the parallel loop of the integration.
+    node_thread_ = node_slabs(state_.x, threads);
+    for (Index i : special_nodes_) node_thread_[i] = 0;
+    const std::size_t blocks = (static_cast<std::size_t>(n) + move_block - 1) / move_block;
+    std::vector<std::uint8_t> block_thread(blocks);
+    std::vector<Index> nodes;
+    for (std::size_t k = 0; k < blocks; ++k) {
+      nodes.clear();
+      for (std::size_t i = k * move_block; i < std::min<std::size_t>(n, (k + 1) * move_block); ++i)
+        nodes.push_back(static_cast<Index>(i));
+      block_thread[k] = majority_owner(nodes, node_thread_, threads);
+    }
+    block_threads_ = runs_by_owner(block_thread, threads);
+    cst_split_ = split_cst_set(model_.cst, node_thread_, threads);
+    composite_split_ = split_composite_set(model_.composite, node_thread_, threads);
+    if (face_set_) face_split_ = split_composite_set(*face_set_, node_thread_, threads);
+    if (interior_set_) interior_split_ = split_composite_set(*interior_set_, node_thread_, threads);
+    if (std::getenv("GOUGE_SPLIT_DEBUG")) {
+      auto count = [](const ThreadRuns& r) { std::string o; for (const auto& v : r.runs) { std::size_t c = 0; for (const auto& q : v) c += q[1] - q[0]; o += std::to_string(c) + "/" + std::to_string(v.size()) + " "; } return o; };
+      std::fprintf(stderr, "split: blocks %s grain blocks %s composite blocks %s\n", count(block_threads_).c_str(), count(cst_split_->grain_blocks).c_str(), count(composite_split_->blocks).c_str());
+    }
+  }
+  for (ForceContributor* c : contributors_) c->set_node_threads(node_thread_, node_thread_.empty() ? 0 : threads);
+}
+
 void Stepper::set_composite_every(int k, bool hold_surface) {
   if (k < 1) fail("time.composite_every = {}: must be >= 1", k);
   if (k == composite_every_ && hold_surface == hold_surface_) return;
@@ -140,13 +185,16 @@ void Stepper::set_composite_every(int k, bool hold_surface) {
     interior_set_.reset();
     if (!face.empty()) face_set_ = build_composite_set(mesh, body_law, face);
     if (!interior.empty()) interior_set_ = build_composite_set(mesh, body_law, interior);
+    split_threads_ = 0;  // split the new sets too
   }
 }
 
 double Stepper::add_held_composite_forces(const NodeView& v) {
   // The surface layer at every step, at x^n.
   const double face_power =
-      face_set_ ? add_composite_forces(*face_set_, model_.laws, model_.thickness, v) : 0.0;
+      face_set_ ? add_composite_forces(*face_set_, model_.laws, model_.thickness, v,
+                                       face_split_ ? &*face_split_ : nullptr)
+                : 0.0;
   // On the other steps of the window the zero-forces pass has put the held forces in fx/fy.
   if (composite_left_ > 0) {
     --composite_left_;
@@ -164,27 +212,35 @@ double Stepper::add_held_composite_forces(const NodeView& v) {
   double* py = predicted_y_.data();
   double* hx = held_fx_.data();
   double* hy = held_fy_.data();
+  const ThreadRuns* split = node_split();
   for (const auto& [begin, end] : composite_nodes_) {
-#pragma omp parallel for simd schedule(simd : static) if (end - begin >= parallel_nodes)
-    for (Index i = begin; i < end; ++i) {
-      px[i] = x[i] + beta * vx[i];
-      py[i] = y[i] + beta * vy[i];
-      hx[i] = 0.0;
-      hy[i] = 0.0;
-    }
+#pragma omp parallel if (end - begin >= parallel_nodes)
+    for_my_ranges(split, move_block, begin, end, [&](std::size_t b, std::size_t e) {
+#pragma omp simd
+      for (std::size_t i = b; i < e; ++i) {
+        px[i] = x[i] + beta * vx[i];
+        py[i] = y[i] + beta * vy[i];
+        hx[i] = 0.0;
+        hy[i] = 0.0;
+      }
+    });
   }
   const NodeView p{px, py, vx, vy, hx, hy, v.rate_lag};
-  held_visc_power_ =
-      interior_set_ ? add_composite_forces(*interior_set_, model_.laws, model_.thickness, p) : 0.0;
+  held_visc_power_ = interior_set_ ? add_composite_forces(*interior_set_, model_.laws, model_.thickness, p,
+                                                          interior_split_ ? &*interior_split_ : nullptr)
+                                   : 0.0;
   // This step's forces started from zero: add them (the next k - 1 steps start from them).
   double* fx = fx_.data();
   double* fy = fy_.data();
   for (const auto& [begin, end] : composite_nodes_) {
-#pragma omp parallel for simd schedule(simd : static) if (end - begin >= parallel_nodes)
-    for (Index i = begin; i < end; ++i) {
-      fx[i] += hx[i];
-      fy[i] += hy[i];
-    }
+#pragma omp parallel if (end - begin >= parallel_nodes)
+    for_my_ranges(split, move_block, begin, end, [&](std::size_t b, std::size_t e) {
+#pragma omp simd
+      for (std::size_t i = b; i < e; ++i) {
+        fx[i] += hx[i];
+        fy[i] += hy[i];
+      }
+    });
   }
   composite_left_ = composite_every_ - 1;
   return face_power + held_visc_power_;
@@ -361,6 +417,8 @@ void Stepper::step(bool sample) {
     last = now;
   };
   const Index n = model_.mesh.node_count();
+  if (omp_get_max_threads() != split_threads_) prepare_split();
+  const ThreadRuns* split = node_split();
   double* fx = fx_.data();
   double* fy = fy_.data();
   if (composite_every_ > 1 && composite_left_ > 0) {
@@ -369,25 +427,29 @@ void Stepper::step(bool sample) {
     // one loop over all nodes keeps the split among the threads of the integration's loop.
     const double* hx = held_fx_.data();
     const double* hy = held_fy_.data();
-#pragma omp parallel for simd schedule(simd : static) if (n >= parallel_nodes)
-    for (Index i = 0; i < n; ++i) {
-      fx[i] = hx[i];
-      fy[i] = hy[i];
-    }
+#pragma omp parallel if (n >= parallel_nodes)
+    for_my_ranges(split, move_block, 0, n, [&](std::size_t b, std::size_t e) {
+#pragma omp simd
+      for (std::size_t i = b; i < e; ++i) {
+        fx[i] = hx[i];
+        fy[i] = hy[i];
+      }
+    });
   } else {
-#pragma omp parallel for schedule(static) if (n >= parallel_nodes)
-    for (Index i = 0; i < n; ++i) {
-      fx[i] = 0.0;
-      fy[i] = 0.0;
-    }
+#pragma omp parallel if (n >= parallel_nodes)
+    for_my_ranges(split, move_block, 0, n, [&](std::size_t b, std::size_t e) {
+      std::fill(fx + b, fx + e, 0.0);
+      std::fill(fy + b, fy + e, 0.0);
+    });
   }
   mark(StepTimings::zero_forces);
   const NodeView v = view();
-  double visc_power = add_cst_forces(model_.cst, model_.laws, model_.thickness, v);
+  double visc_power =
+      add_cst_forces(model_.cst, model_.laws, model_.thickness, v, cst_split_ ? &*cst_split_ : nullptr);
   mark(StepTimings::cst);
-  visc_power += composite_every_ == 1
-                    ? add_composite_forces(model_.composite, model_.laws, model_.thickness, v)
-                    : add_held_composite_forces(v);
+  visc_power += composite_every_ == 1 ? add_composite_forces(model_.composite, model_.laws, model_.thickness, v,
+                                                             composite_split_ ? &*composite_split_ : nullptr)
+                                      : add_held_composite_forces(v);
   mark(StepTimings::composite);
   double contact_dissipation = 0.0, contact_potential = 0.0;
   for (ForceContributor* c : contributors_) {
@@ -488,11 +550,15 @@ void Stepper::step(bool sample) {
       const std::size_t nn = n;
       const std::size_t blocks = (nn + move_block - 1) / move_block;
       block_speed2_.resize(blocks);
+      if (g_block_cycles.size() < blocks) { g_block_cycles.assign(blocks, 0.0); g_block_thread.assign(blocks, 0); }
       double* block = block_speed2_.data();
-#pragma omp parallel for schedule(static) reduction(max : speed2_max) reduction(+ : speed2_sum) \
-    if (n >= parallel_nodes)
-      for (std::size_t k = 0; k < blocks; ++k) {
+#pragma omp parallel reduction(max : speed2_max) reduction(+ : speed2_sum) if (n >= parallel_nodes)
+      // The constants and arrays by value: captured by reference, a store to the arrays could
+      // change them for all the compiler knows, and the loop would neither keep them in registers
+      // nor vectorise.
+      for_my_items(split, 1, 0, blocks, [=, &speed2_max, &speed2_sum](std::size_t k) {
         const std::size_t i0 = k * move_block, len = std::min(nn - i0, move_block);
+        const unsigned long long c0 = __rdtsc();
         double* bvx = vx + i0;
         double* bvy = vy + i0;
         double* bx = x + i0;
@@ -517,7 +583,8 @@ void Stepper::step(bool sample) {
         block[k] = w;
         speed2_max = speed2_max > w ? speed2_max : w;
         speed2_sum += sum;
-      }
+        if (g_block_cycles.size() >= blocks) { g_block_cycles[k] += static_cast<double>(__rdtsc() - c0); g_block_thread[k] = static_cast<std::uint8_t>(omp_get_thread_num()); }
+      });
     } else {
       const double* free_mass = free_mass_.data();
       double damping_free = 0.0;

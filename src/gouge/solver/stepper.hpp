@@ -183,6 +183,15 @@ class Stepper {
   // The composite elements with a node on a boundary edge (computed every step) and the others
   // (held), built by set_composite_every.
   std::optional<CompositeSet> face_set_, interior_set_;
+  // The split of the step's loops among the threads by slabs of x (element/thread_split.hpp), made
+  // for teams of split_threads_ threads (prepare_split, when omp_get_max_threads() changes).
+  int split_threads_ = 0;
+  std::vector<std::uint8_t> node_thread_;  // per node (the special nodes: thread 0, which updates them)
+  ThreadRuns block_threads_;               // move blocks (move_block nodes)
+  std::optional<CstSplit> cst_split_;
+  std::optional<CompositeSplit> composite_split_, face_split_, interior_split_;
+  const ThreadRuns* node_split() const { return block_threads_.threads > 1 ? &block_threads_ : nullptr; }
+  void prepare_split();
 };
 
 }  // namespace gouge

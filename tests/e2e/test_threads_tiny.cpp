@@ -26,19 +26,19 @@ int run(const std::string& args) {
   return WIFEXITED(st) ? WEXITSTATUS(st) : -1;
 }
 
-TEST(ThreadsTinyOnTwoCores, TimeSeriesAgreeBetweenOneAndTwoThreads) {
-  const std::string tiny = std::string(GOUGE_SOURCE_DIR) + "/examples/tiny.toml";
+// Runs `preset` with `sets` on 1 and on 2 threads and compares their time series. `status`: the
+// runs' exit status (0: every check of the run passed; 3: some failed, as a protocol shortened
+// far below the preset's own does).
+void expect_same_time_series(const std::string& preset, const std::string& sets, int status = 0) {
+  const std::string config = std::string(GOUGE_SOURCE_DIR) + "/examples/" + preset + ".toml";
   fs::path dir[2];
   for (int t = 0; t < 2; ++t) {
     dir[t] = fs::temp_directory_path() /
-             ("gouge_threads_" + std::to_string(t + 1) + "_" + std::to_string(::getpid()));
+             ("gouge_threads_" + preset + "_" + std::to_string(t + 1) + "_" + std::to_string(::getpid()));
     fs::remove_all(dir[t]);
-    // A shortened protocol (faster consolidation, shorter shear) keeps every phase and the run's
-    // own checks passing (exit status 0), while the 2-thread run, slow on a loaded 2-core CI
-    // machine, stays short.
-    ASSERT_EQ(run("run " + tiny + " -o " + dir[t].string() + " --threads " + std::to_string(t + 1) +
-                  " --set protocol.consolidation_velocity=0.4 --set protocol.shear_duration=2e-3"),
-              0);
+    ASSERT_EQ(
+        run("run " + config + " -o " + dir[t].string() + " --threads " + std::to_string(t + 1) + " " + sets),
+        status);
   }
   const H5File a = H5File::open_read((dir[0] / "timeseries.h5").string());
   const H5File b = H5File::open_read((dir[1] / "timeseries.h5").string());
@@ -75,6 +75,28 @@ TEST(ThreadsTinyOnTwoCores, TimeSeriesAgreeBetweenOneAndTwoThreads) {
   }
   std::printf("%d datasets identical, %d sums within 1e-9 of their largest value\n", identical, rounding);
   for (const fs::path& d : dir) fs::remove_all(d);
+}
+
+TEST(ThreadsTinyOnTwoCores, TimeSeriesAgreeBetweenOneAndTwoThreads) {
+  // A shortened protocol (faster consolidation, shorter shear) keeps every phase and the run's
+  // own checks passing (exit status 0), while the 2-thread run, slow on a loaded 2-core CI
+  // machine, stays short.
+  expect_same_time_series("tiny",
+                          "--set protocol.consolidation_velocity=0.4 --set protocol.shear_duration=2e-3");
+}
+
+// The mini preset (17,688 nodes, grains numbered column by column) is above the Stepper's size
+// threshold for several threads: every loop of its step is split by slabs of x, the contact's
+// parts follow its targets' slabs (element/thread_split.hpp). Still the same positions, velocities
+// and forces, bit for bit.
+TEST(ThreadsMiniOnTwoCores, TimeSeriesAgreeBetweenOneAndTwoThreadsWithTheSlabSplit) {
+  // Consolidation at 1 m/s and 2 ms of relaxation (the runs' load checks fail: status 3), so that
+  // the 1-thread run takes seconds.
+  expect_same_time_series(
+      "mini",
+      "--set protocol.consolidation_velocity=1 --set protocol.load_ramp_time=5e-4 "
+      "--set protocol.relax_max_time=2e-3 --set protocol.shear_duration=1e-3 --set output.record_every=100",
+      3);
 }
 
 }  // namespace

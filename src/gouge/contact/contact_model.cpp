@@ -9,9 +9,6 @@
 #include <bit>
 #include <chrono>
 #include <cmath>
-#include <cstdio>
-#include <cstdlib>
-#include <string>
 #include <map>
 
 #include "gouge/contact/contact_law.hpp"
@@ -414,7 +411,8 @@ void ContactModel::prepare_parts_by_threads() {
     const std::uint8_t owner = node_thread_[ct_.nodes[t][0]];
     Index end = t + 1;
     while (end < n && node_thread_[ct_.nodes[end][0]] == owner) ++end;
-    if (runs.empty() || (end - t >= min_thread_run && runs.back().second != owner)) runs.push_back({t, owner});
+    if (runs.empty() || (end - t >= min_thread_run && runs.back().second != owner))
+      runs.push_back({t, owner});
     t = end;
   }
   part_begin_.assign(1, 0);
@@ -428,11 +426,6 @@ void ContactModel::prepare_parts_by_threads() {
   part_begin_.push_back(n);
   parts_ = part + 1;
   parts_by_threads_ = true;
-  if (std::getenv("GOUGE_SPLIT_DEBUG")) {
-    std::string o;
-    for (int k = 0; k < parts_; ++k) o += std::to_string(adjacency_begin_[part_begin_[k + 1]] - adjacency_begin_[part_begin_[k]]) + "(" + std::to_string(part_begin_[k + 1] - part_begin_[k]) + ") ";
-    std::fprintf(stderr, "contact parts by threads: %s\n", o.c_str());
-  }
   setup_parts();
 }
 
@@ -730,7 +723,8 @@ void ContactModel::evaluate_checked(const NodeView& view, double dt) {
   // Split again between builds where the timings call for another split: after 64 evaluations
   // (the first usable timing), then every resplit_every, when a part's share would change by more
   // than 1 % of the candidates. (Results do not depend on the split.)
-  if (parts > 1 && !fixed_shares_ && (part_steps_ == 64 || part_steps_ % resplit_every == 0)) {
+  if (parts > 1 && !fixed_shares_ && !parts_by_threads_ &&
+      (part_steps_ == 64 || part_steps_ % resplit_every == 0)) {
     const std::vector<double> target = target_part_shares();
     for (std::size_t k = 0; k < target.size() && k < part_share_.size(); ++k) {
       if (std::abs(target[k] - part_share_[k]) > 0.01) {

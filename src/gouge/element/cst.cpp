@@ -407,7 +407,8 @@ double add_cst_forces(const CstSet& s, std::span<const LawConstants> laws, doubl
   for (unsigned law : s.grain_laws) grains = grains && !(laws[law].eta > 0.0);
   // The element ranges into slots and the nodes to gather: all of them, or those beside the grains.
   const std::vector<ElementBatch>& ranges = grains ? s.rest : s.batches;
-  const NodeGather& gather = split ? (grains ? split->rest_gather : split->gather) : (grains ? s.rest_gather : s.gather);
+  const NodeGather& gather =
+      split ? (grains ? split->rest_gather : split->gather) : (grains ? s.rest_gather : s.gather);
   const std::size_t nr = ranges.size();
   const std::size_t nq = grains ? s.grain_blocks.size() : 0;
   const double half_t = 0.5 * thickness;

@@ -101,7 +101,8 @@ NodeGather NodeGather::split_by_owner(std::span<const std::uint8_t> node_owner, 
       }
     }
     offset[nt] = k;
-    if (k != grp.size) fail("node gather: {} of the {} nodes of a group have a thread below {}", k, grp.size, threads);
+    if (k != grp.size)
+      fail("node gather: {} of the {} nodes of a group have a thread below {}", k, grp.size, threads);
   }
   return g;
 }

@@ -8,10 +8,16 @@
 
 namespace gouge {
 
-std::size_t team_size() { return static_cast<std::size_t>(omp_get_num_threads()); }
-std::size_t team_member() { return static_cast<std::size_t>(omp_get_thread_num()); }
+std::size_t team_size() {
+  return static_cast<std::size_t>(omp_get_num_threads());
+}
+std::size_t team_member() {
+  return static_cast<std::size_t>(omp_get_thread_num());
+}
 
-bool ThreadRuns::applies() const { return threads > 1 && omp_get_num_threads() == threads; }
+bool ThreadRuns::applies() const {
+  return threads > 1 && omp_get_num_threads() == threads;
+}
 
 const std::vector<std::array<std::size_t, 2>>& ThreadRuns::mine() const {
   return runs[static_cast<std::size_t>(omp_get_thread_num())];

@@ -1,22 +1,16 @@
 #include "gouge/solver/stepper.hpp"
 
 #include <omp.h>
-#include <x86intrin.h>
 
 #include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <numeric>
-#include <cstdio>
-#include <cstdlib>
-#include <string>
 
 #include "gouge/core/error.hpp"
 #include "gouge/core/ordered_sum.hpp"
 
 namespace gouge {
-std::vector<double> g_block_cycles; std::vector<std::uint8_t> g_block_thread;
-static struct PrB { ~PrB() { if (!std::getenv("GOUGE_BLOCKS")) return; FILE* f = std::fopen(std::getenv("GOUGE_BLOCKS"), "w"); for (std::size_t k = 0; k < g_block_cycles.size(); ++k) std::fprintf(f, "%zu %d %.0f\n", k, g_block_thread[k], g_block_cycles[k]); std::fclose(f); } } prb;
 
 namespace {
 // Node loops run on one thread below this many nodes (an OpenMP team costs more than it saves).
@@ -141,16 +135,26 @@ void Stepper::prepare_split() {
       block_thread[k] = majority_owner(nodes, node_thread_, threads);
     }
     block_threads_ = runs_by_owner(block_thread, threads);
+    // Only where each thread's nodes lie in a few ranges (the grains numbered column by column,
+    // model.node_order = "columns"): with the rows of grains in turn, each thread's nodes are
+    // split into many runs, whose ends the other thread's prefetches reach (docs/performance.md,
+    // "Where the second thread's time goes"), and the static splits of contiguous halves are
+    // faster.
+    std::size_t most = 0;
+    for (const auto& runs : block_threads_.runs) most = std::max(most, runs.size());
+    if (most > max_thread_runs) {
+      node_thread_.clear();
+      block_threads_ = ThreadRuns{};
+    }
+  }
+  if (!node_thread_.empty()) {
     cst_split_ = split_cst_set(model_.cst, node_thread_, threads);
     composite_split_ = split_composite_set(model_.composite, node_thread_, threads);
     if (face_set_) face_split_ = split_composite_set(*face_set_, node_thread_, threads);
     if (interior_set_) interior_split_ = split_composite_set(*interior_set_, node_thread_, threads);
-    if (std::getenv("GOUGE_SPLIT_DEBUG")) {
-      auto count = [](const ThreadRuns& r) { std::string o; for (const auto& v : r.runs) { std::size_t c = 0; for (const auto& q : v) c += q[1] - q[0]; o += std::to_string(c) + "/" + std::to_string(v.size()) + " "; } return o; };
-      std::fprintf(stderr, "split: blocks %s grain blocks %s composite blocks %s\n", count(block_threads_).c_str(), count(cst_split_->grain_blocks).c_str(), count(composite_split_->blocks).c_str());
-    }
   }
-  for (ForceContributor* c : contributors_) c->set_node_threads(node_thread_, node_thread_.empty() ? 0 : threads);
+  for (ForceContributor* c : contributors_)
+    c->set_node_threads(node_thread_, node_thread_.empty() ? 0 : threads);
 }
 
 void Stepper::set_composite_every(int k, bool hold_surface) {
@@ -191,10 +195,9 @@ void Stepper::set_composite_every(int k, bool hold_surface) {
 
 double Stepper::add_held_composite_forces(const NodeView& v) {
   // The surface layer at every step, at x^n.
-  const double face_power =
-      face_set_ ? add_composite_forces(*face_set_, model_.laws, model_.thickness, v,
-                                       face_split_ ? &*face_split_ : nullptr)
-                : 0.0;
+  const double face_power = face_set_ ? add_composite_forces(*face_set_, model_.laws, model_.thickness, v,
+                                                             face_split_ ? &*face_split_ : nullptr)
+                                      : 0.0;
   // On the other steps of the window the zero-forces pass has put the held forces in fx/fy.
   if (composite_left_ > 0) {
     --composite_left_;
@@ -215,7 +218,7 @@ double Stepper::add_held_composite_forces(const NodeView& v) {
   const ThreadRuns* split = node_split();
   for (const auto& [begin, end] : composite_nodes_) {
 #pragma omp parallel if (end - begin >= parallel_nodes)
-    for_my_ranges(split, move_block, begin, end, [&](std::size_t b, std::size_t e) {
+    for_my_ranges(split, move_block, begin, end, [=](std::size_t b, std::size_t e) {
 #pragma omp simd
       for (std::size_t i = b; i < e; ++i) {
         px[i] = x[i] + beta * vx[i];
@@ -234,7 +237,7 @@ double Stepper::add_held_composite_forces(const NodeView& v) {
   double* fy = fy_.data();
   for (const auto& [begin, end] : composite_nodes_) {
 #pragma omp parallel if (end - begin >= parallel_nodes)
-    for_my_ranges(split, move_block, begin, end, [&](std::size_t b, std::size_t e) {
+    for_my_ranges(split, move_block, begin, end, [=](std::size_t b, std::size_t e) {
 #pragma omp simd
       for (std::size_t i = b; i < e; ++i) {
         fx[i] += hx[i];
@@ -428,7 +431,7 @@ void Stepper::step(bool sample) {
     const double* hx = held_fx_.data();
     const double* hy = held_fy_.data();
 #pragma omp parallel if (n >= parallel_nodes)
-    for_my_ranges(split, move_block, 0, n, [&](std::size_t b, std::size_t e) {
+    for_my_ranges(split, move_block, 0, n, [=](std::size_t b, std::size_t e) {
 #pragma omp simd
       for (std::size_t i = b; i < e; ++i) {
         fx[i] = hx[i];
@@ -437,7 +440,7 @@ void Stepper::step(bool sample) {
     });
   } else {
 #pragma omp parallel if (n >= parallel_nodes)
-    for_my_ranges(split, move_block, 0, n, [&](std::size_t b, std::size_t e) {
+    for_my_ranges(split, move_block, 0, n, [=](std::size_t b, std::size_t e) {
       std::fill(fx + b, fx + e, 0.0);
       std::fill(fy + b, fy + e, 0.0);
     });
@@ -447,9 +450,10 @@ void Stepper::step(bool sample) {
   double visc_power =
       add_cst_forces(model_.cst, model_.laws, model_.thickness, v, cst_split_ ? &*cst_split_ : nullptr);
   mark(StepTimings::cst);
-  visc_power += composite_every_ == 1 ? add_composite_forces(model_.composite, model_.laws, model_.thickness, v,
-                                                             composite_split_ ? &*composite_split_ : nullptr)
-                                      : add_held_composite_forces(v);
+  visc_power += composite_every_ == 1
+                    ? add_composite_forces(model_.composite, model_.laws, model_.thickness, v,
+                                           composite_split_ ? &*composite_split_ : nullptr)
+                    : add_held_composite_forces(v);
   mark(StepTimings::composite);
   double contact_dissipation = 0.0, contact_potential = 0.0;
   for (ForceContributor* c : contributors_) {
@@ -550,7 +554,6 @@ void Stepper::step(bool sample) {
       const std::size_t nn = n;
       const std::size_t blocks = (nn + move_block - 1) / move_block;
       block_speed2_.resize(blocks);
-      if (g_block_cycles.size() < blocks) { g_block_cycles.assign(blocks, 0.0); g_block_thread.assign(blocks, 0); }
       double* block = block_speed2_.data();
 #pragma omp parallel reduction(max : speed2_max) reduction(+ : speed2_sum) if (n >= parallel_nodes)
       // The constants and arrays by value: captured by reference, a store to the arrays could
@@ -558,7 +561,6 @@ void Stepper::step(bool sample) {
       // nor vectorise.
       for_my_items(split, 1, 0, blocks, [=, &speed2_max, &speed2_sum](std::size_t k) {
         const std::size_t i0 = k * move_block, len = std::min(nn - i0, move_block);
-        const unsigned long long c0 = __rdtsc();
         double* bvx = vx + i0;
         double* bvy = vy + i0;
         double* bx = x + i0;
@@ -583,7 +585,6 @@ void Stepper::step(bool sample) {
         block[k] = w;
         speed2_max = speed2_max > w ? speed2_max : w;
         speed2_sum += sum;
-        if (g_block_cycles.size() >= blocks) { g_block_cycles[k] += static_cast<double>(__rdtsc() - c0); g_block_thread[k] = static_cast<std::uint8_t>(omp_get_thread_num()); }
       });
     } else {
       const double* free_mass = free_mass_.data();

@@ -191,6 +191,7 @@ class Stepper {
   std::optional<CstSplit> cst_split_;
   std::optional<CompositeSplit> composite_split_, face_split_, interior_split_;
   const ThreadRuns* node_split() const { return block_threads_.threads > 1 ? &block_threads_ : nullptr; }
+  static constexpr std::size_t max_thread_runs = 4;  // runs of move blocks per thread for the slab split
   void prepare_split();
 };
 

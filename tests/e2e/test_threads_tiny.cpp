@@ -85,7 +85,7 @@ TEST(ThreadsTinyOnTwoCores, TimeSeriesAgreeBetweenOneAndTwoThreads) {
                           "--set protocol.consolidation_velocity=0.4 --set protocol.shear_duration=2e-3");
 }
 
-// The mini preset (17,688 nodes, grains numbered column by column) is above the Stepper's size
+// The mini preset (17,688 nodes) with its grains numbered column by column is above the Stepper's size
 // threshold for several threads: every loop of its step is split by slabs of x, the contact's
 // parts follow its targets' slabs (element/thread_split.hpp). Still the same positions, velocities
 // and forces, bit for bit.
@@ -95,7 +95,8 @@ TEST(ThreadsMiniOnTwoCores, TimeSeriesAgreeBetweenOneAndTwoThreadsWithTheSlabSpl
   expect_same_time_series(
       "mini",
       "--set protocol.consolidation_velocity=1 --set protocol.load_ramp_time=5e-4 "
-      "--set protocol.relax_max_time=2e-3 --set protocol.shear_duration=1e-3 --set output.record_every=100",
+      "--set protocol.relax_max_time=2e-3 --set protocol.shear_duration=1e-3 --set output.record_every=100 "
+                          "--set model.node_order=columns",
       3);
 }
 

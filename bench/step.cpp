@@ -203,8 +203,9 @@ std::unique_ptr<Prepared> prepare(const std::string& preset, const fs::path& cac
       keep_cache = true;
       std::fprintf(stderr,
                    "%s: '%s' holds a state of another model (one written with model.plate_order = gmsh "
-                   "needs --from-gmsh-order); timing a freshly prepared state, which is not written "
-                   "over it (--fresh replaces it)\n",
+                   "needs --from-gmsh-order, one with model.node_order = rows while the preset has "
+                   "columns needs --presets=PRESET@model.node_order=rows); timing a freshly prepared "
+                   "state, which is not written over it (--fresh replaces it)\n",
                    preset.c_str(), cache.string().c_str());
     }
   }

@@ -167,7 +167,8 @@ TEST(CurveOrder, RenumberedMeshIsTheSameMeshWithNearerNodes) {
   EXPECT_LT(step, 2.0 / nx);
 }
 
-TEST(CurveOrder, FaultGougePlatesAreTheSameMeshInEitherNumbering) {
+// A small fault-gouge model: 3 x 8 grains between 60 x 20 mm plates.
+gouge::FaultGougeGeometry small_fault() {
   gouge::FaultGougeGeometry g;
   g.rows = 3;
   g.columns = 8;
@@ -177,6 +178,11 @@ TEST(CurveOrder, FaultGougePlatesAreTheSameMeshInEitherNumbering) {
   g.sensors_per_row = 5;
   g.far_element = 4e-3;
   g.refine_distance = 5e-3;
+  return g;
+}
+
+TEST(CurveOrder, FaultGougePlatesAreTheSameMeshInEitherNumbering) {
+  gouge::FaultGougeGeometry g = small_fault();
   const gouge::FaultGougeMaterials mats = gouge::FaultGougeMaterials::paper();
   g.plate_order = gouge::FaultGougeGeometry::PlateOrder::gmsh;
   gouge::FaultGougeModel gmsh = gouge::build_fault_gouge(g, mats);
@@ -268,15 +274,7 @@ namespace {
 // with the same mesh), the grains column by column, each plate the same mesh along its curve
 // backwards, so that its first nodes are in its right half and its last ones in its left half.
 TEST(CurveOrder, FaultGougeColumnsAreTheSameModelInAnotherOrder) {
-  gouge::FaultGougeGeometry g;
-  g.rows = 3;
-  g.columns = 8;
-  g.plate_width = 0.06;
-  g.plate_height = 0.02;
-  g.foam_width = 10e-3;
-  g.sensors_per_row = 5;
-  g.far_element = 4e-3;
-  g.refine_distance = 5e-3;
+  gouge::FaultGougeGeometry g = small_fault();
   const gouge::FaultGougeMaterials mats = gouge::FaultGougeMaterials::paper();
   gouge::FaultGougeModel rows = gouge::build_fault_gouge(g, mats);
   g.node_order = gouge::FaultGougeGeometry::NodeOrder::columns;

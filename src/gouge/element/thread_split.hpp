@@ -1,15 +1,17 @@
-// The work of a step split among the threads by slabs of space (docs/performance.md, "Threads by
-// slabs of x"). With two cores on separate caches, a line of positions or velocities that one core
-// read in a step and the other then writes costs the writer an invalidation across the chips, far
-// more than the arithmetic of the line: the integration ran at half speed over the nodes that both
-// threads' kernels had read. The row-by-row numbering of the grains made the seam between the
-// threads' node ranges a horizontal line the length of the fault (two rows of grains read by both).
-// Splitting every phase by the same vertical slabs of x instead leaves only the slabs' borders
-// shared: each node belongs to the thread of its slab, each element and each contact target to the
-// thread of its nodes, and every loop of a step (element kernels, gathers, contact parts,
-// integration) gives each thread the items of its slab. Only the assignment of work to threads
-// changes: every sum is formed in the same order as before, so results are bitwise those of the
-// static splits.
+// The work of a step split among the threads by slabs of space (docs/performance.md, "Where the
+// second thread's time goes"). With two cores on separate caches, a line of positions or
+// velocities that one core read in a step and the other then writes costs the writer about ten
+// times the line's arithmetic (bench/thread_memory): the integration ran at a fraction of its speed
+// over the nodes that both threads' kernels had read. With the grains numbered row by row, the
+// seam between the threads' contiguous node ranges is a horizontal line the length of the fault
+// (two rows of grains read by both). Splitting every phase by the same vertical slabs of x leaves
+// only the slabs' borders shared: each node belongs to the thread of its slab, each element and
+// each contact target to the thread of its nodes, and every loop of a step (element kernels,
+// gathers, contact parts, integration) gives each thread the items of its slab. It pays only where
+// each thread's nodes are a few contiguous ranges (the grains numbered column by column): the
+// hardware prefetchers read past the end of every range into the other thread's lines. Only the
+// assignment of work to threads changes: every sum is formed in the same order as with the static
+// splits, so results are bitwise the same.
 #pragma once
 
 #include <algorithm>

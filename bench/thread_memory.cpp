@@ -21,6 +21,8 @@ namespace {
 
 using clock_type = std::chrono::steady_clock;
 
+volatile double kept = 0.0;  // where the timed reads' sums go, so that they are not optimised away
+
 struct Nodes {
   std::vector<double> fx, fy, inv, vx, vy, x, y;
   explicit Nodes(std::size_t n)
@@ -77,7 +79,7 @@ double shared_pass(Nodes& d, int reps, Touch touch, double share) {
     }
     seconds += std::chrono::duration<double>(clock_type::now() - t0).count();
   }
-  if (sink == 1.2345) std::printf(" ");
+  kept = kept + sink;  // the reads are not optimised away
   return 1e3 * seconds / reps;
 }
 
@@ -165,7 +167,8 @@ int main(int argc, char** argv) {
 #pragma omp barrier
   }
   const double barrier_us = 1e6 * std::chrono::duration<double>(clock_type::now() - t0).count() / regions;
-  std::printf("OpenMP on 2 threads: an empty parallel region %.2f us, a barrier %.2f us (%g)\n", region_us,
-              barrier_us, sink > 0 ? 0.0 : 1.0);
+  kept = kept + sink;
+  std::printf("OpenMP on 2 threads: an empty parallel region %.2f us, a barrier %.2f us\n", region_us,
+              barrier_us);
   return 0;
 }

@@ -436,14 +436,7 @@ double add_cst_forces(const CstSet& s, std::span<const LawConstants> laws, doubl
           break;
       }
     };
-    if (nq > 0 && split && split->grain_blocks.applies()) {
-      for (const auto& [begin, end] : split->grain_blocks.mine()) {
-        for (std::size_t q = begin; q < end; ++q) grain(q);
-      }
-    } else {
-#pragma omp for schedule(static) nowait
-      for (std::size_t q = 0; q < nq; ++q) grain(q);
-    }
+    for_my_items(split ? &split->grain_blocks : nullptr, 1, 0, nq, grain);
     // Every slot is written: add them to the nodes.
 #pragma omp barrier
     gather.add(s.force_x.data(), s.force_y.data(), view.fx, view.fy);
